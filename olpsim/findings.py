@@ -196,9 +196,9 @@ def _branch(bits: Value) -> str:
             f"axis 5 {'-' if axis5_negative else '+'}]")
 
 
-def _config(pairs: Value) -> str:
-    assert isinstance(pairs, tuple)  # ((name, values), ...), as the IK stage's loop check makes it
-    return str({k: list(v) for k, v in pairs})
+def _config(values: Value) -> str:
+    assert isinstance(values, tuple)  # the controller's configuration data, as the IK stage's loop check makes it
+    return "[" + ", ".join(str(v) for v in values) + "]"
 
 
 def _ints(values: Value) -> list:

@@ -9,7 +9,10 @@ command line, ``olpsim regress``, the benchmarks and the tests run the same sequ
     program = plan(cell, spec)                    # plan: Cell -> Program (IR)
     solved = solve(program, spec)                 # ik: Program -> SolvedProgram
     report = verify(solved, cell, spec)           # verify: SolvedProgram -> Report
-    files = emit(report, cell, spec)              # codegen: Report -> {file name: text}
+    files = emit(report, cell, spec)              # codegen: Report -> {file name: text}, read back
+
+:func:`readback` is the comparison ``emit`` makes before it returns: the files read by their
+post's reader, against what was verified: a list of :class:`~olpsim.codegen.roundtrip.Difference`.
 
 :func:`check` is plan + solve + verify; :func:`run` is all of them. Nothing heavy is
 imported at module level: each function imports its stage when it is called, so
@@ -25,6 +28,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from .codegen.base import PostProcessor
+    from .codegen.roundtrip import Difference
     from .ik.program import SolvedProgram
     from .ik.select import Pin
     from .plan.ir import Program
@@ -33,17 +37,19 @@ if TYPE_CHECKING:
     from .scene.cell import Cell
     from .verify.report import Report
 
-__all__ = ["EmitMismatch", "check", "emit", "plan", "read", "run", "solve", "verify", "verify_program"]
+__all__ = ["EmitMismatch", "check", "emit", "plan", "read", "readback", "run", "solve", "verify", "verify_program"]
 
 
 class EmitMismatch(RuntimeError):
     """The rendered program, read back, differs from the verified plan: a bug in olpsim (the file
-    would not be what was verified). ``problems`` lists the differences, ``files`` what was rendered."""
+    would not be what was verified). ``problems`` lists the differences (:class:`Difference`, or a
+    sentence where the post wrote other files than it names), ``files`` what was rendered."""
 
-    def __init__(self, problems: list[str], files: dict[str, str] | None = None):
+    def __init__(self, problems: list, files: dict[str, str] | None = None):
         self.problems = list(problems)
         self.files = dict(files or {})
-        super().__init__("the emitted program differs from the verified plan: " + "; ".join(self.problems[:5]))
+        super().__init__("the emitted program differs from the verified plan: "
+                         + "; ".join(str(p) for p in self.problems[:5]))
 
 
 def read(path: str | Path | None = None, robot: str | None = None, *,
@@ -53,7 +59,21 @@ def read(path: str | Path | None = None, robot: str | None = None, *,
     works in its child process (:func:`olpsim.scene.read_cell`)."""
     from .scene import load_cell
 
-    return load_cell(path, robot=robot, meanwhile=meanwhile)
+    cell = load_cell(path, robot=robot, meanwhile=meanwhile)
+    check_cell(cell)
+    return cell
+
+
+def check_cell(cell: Cell) -> None:
+    """What the posts of the cell's languages (cell.toml ``[program] languages``) refuse of its
+    settings: a key their controller does not take, a dwell it cannot state
+    (:meth:`~olpsim.codegen.base.PostProcessor.check_cell`); an :class:`~olpsim.errors.InputError`
+    naming the key."""
+    from .codegen import languages, post_for
+
+    for lang in cell.config.languages:
+        if lang in languages():
+            post_for(lang).check_cell(cell.config)
 
 
 def _robot(cell: Cell) -> RobotSpec:
@@ -96,8 +116,10 @@ def solve(program: Program, spec: RobotSpec, *, kin: Kinematics | None = None, p
 
     from .ik.program import solve_program
 
-    solved = solve_program(program, spec, kin=kin, pin=pin, pins=pins)
-    post = _post(spec)  # the controller's remarks on the solutions (INFORM: RCONF that is ambiguous)
+    post = _post(spec)
+    configuration = (lambda q, b: post.config_of(spec, q, b)) if post is not None else None
+    solved = solve_program(program, spec, kin=kin, pin=pin, pins=pins, configuration=configuration)
+    # the controller's remarks on the solutions (INFORM: RCONF that is ambiguous)
     notes = tuple(post.notes(solved, spec)) if post is not None else ()
     notes += _imported_note(spec)
     return replace(solved, notes=solved.notes + notes) if notes else solved
@@ -134,7 +156,6 @@ def emit(report: Report, cell: Cell | None = None, spec: RobotSpec | None = None
     say what was verified raises :class:`EmitMismatch`. A failing report raises
     :class:`olpsim.codegen.CodegenError` (exit 2): no program for an unverified motion."""
     from .codegen import job_from_report, post_for
-    from .codegen.readback import compare
 
     if spec is None and cell is not None:
         spec = _robot(cell)
@@ -146,10 +167,23 @@ def emit(report: Report, cell: Cell | None = None, spec: RobotSpec | None = None
     if sorted(files) != sorted(names):  # a bug in the post: it wrote other files than it said
         raise EmitMismatch([f"the {lang} post wrote {', '.join(sorted(files))}, not {', '.join(sorted(names))}"],
                            files)
-    problems = compare(job, files, lang)
+    problems = post.compare(job, files)
     if problems:
         raise EmitMismatch(problems, files)
     return files
+
+
+def readback(report: Report, cell: Cell | None, files: Mapping[str, str], spec: RobotSpec | None = None,
+             language: str | None = None) -> list[Difference]:
+    """Every difference between controller ``files`` (name -> text, as :func:`emit` returns them) and
+    the verified ``report``: the files read by the post of ``language`` (default: the robot's) and
+    compared field by field (:mod:`olpsim.codegen.roundtrip`); empty for what :func:`emit` wrote."""
+    from .codegen import job_from_report, post_for
+
+    if spec is None and cell is not None:
+        spec = _robot(cell)
+    job = job_from_report(report, cell, spec=spec)
+    return post_for(language or job.spec.language).compare(job, dict(files))
 
 
 def check(cell: Cell, spec: RobotSpec | None = None, *, replay: bool | None = None, kin: Kinematics | None = None,
@@ -194,14 +228,14 @@ def verify_program(cell: Cell, path: str | Path, spec: RobotSpec | None = None, 
     configuration the program states, verified by the same stage as a planned program; every
     finding and move carries its ``file:line``. Raises :class:`olpsim.program.ProgramReadError`
     (exit 2) for a construct outside the subset docs/verify_program.md lists."""
-    from .program import language_of, read_program
+    from .program import ReadOptions, language_of, read_program
     from .program.build import build, check_language
     from .program.configs import annotate, pins, restate
 
     spec = _robot(cell) if spec is None else spec
     check_language(language_of(path, language), Path(path).name, spec)  # before the file is read
     kin = _kinematics(spec) if kin is None else kin
-    prog = read_program(path, language, pl_mm=tuple(cell.config.pl_mm), pulses_per_deg=pulses_per_deg)
+    prog = read_program(path, language, ReadOptions(tuple(cell.config.pl_mm), pulses_per_deg))
     built = build(prog, cell, spec)
     solved = restate(solve(built.program, spec, kin=kin, pins=pins(built, spec)), built, spec)
     return annotate(verify(solved, cell, spec, replay=replay, kin=kin), built)

@@ -12,11 +12,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from olpsim.program import ProgramReadError
-from olpsim.program.inform import read_inform
-from olpsim.program.krl import read_krl
-from olpsim.program.ls import read_ls
-from olpsim.program.rapid import read_rapid
-from olpsim.program.urscript import read_urscript
+from olpsim.codegen.inform.reader import read_inform
+from olpsim.codegen.krl.reader import read_krl
+from olpsim.codegen.ls.reader import read_ls
+from olpsim.codegen.rapid.reader import read_rapid
+from olpsim.codegen.urscript.reader import read_urscript
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"

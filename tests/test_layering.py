@@ -200,9 +200,14 @@ def test_the_plan_stage_and_the_posts_never_import_the_program_readers():
 
 
 def test_the_program_readers_neither_plan_nor_run_a_stage():
-    """:mod:`olpsim.program` builds the IR and places findings; the pipeline runs the stages."""
-    forbidden = {"olpsim.plan.build", "olpsim.verify.run", "olpsim.pipeline", "olpsim.codegen"}
+    """:mod:`olpsim.program` builds the IR and places findings; the pipeline runs the stages. Of the
+    posts it uses only their readers and controller facts (the neutral model, a post by language),
+    never a render, the read-back or a write."""
+    forbidden = {"olpsim.plan.build", "olpsim.verify.run", "olpsim.pipeline"}
+    posts = {("olpsim.codegen", "post_for"), ("olpsim.codegen", "languages")}
     bad = [(m, t, n) for m, t, n in _uses("olpsim.program")
-           if t in forbidden or t.startswith("olpsim.codegen.")
+           if t in forbidden
+           or ((t == "olpsim.codegen" or t.startswith("olpsim.codegen.")) and t != "olpsim.codegen.model"
+               and (t, n) not in posts and not (t == "olpsim.codegen.base" and n == "PostProcessor"))
            or (t == "olpsim.ik.program" and n in ("solve_program", "solve_wraparound"))]
     assert not bad, bad

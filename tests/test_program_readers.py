@@ -5,6 +5,7 @@ else is refused naming file:line and the construct."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,10 +14,12 @@ from hypothesis import strategies as st
 
 from olpsim import conventions as cv
 from olpsim import spatial as sp
+from olpsim.codegen.inform.reader import read_inform
+from olpsim.codegen.model import Dwell, Move, SetOut, WaitIn
+from olpsim.codegen.rapid.reader import read_rapid
 from olpsim.program import ProgramReadError
-from olpsim.program.inform import read_inform
-from olpsim.program.model import Dwell, Move, SetOut, WaitIn
-from olpsim.program.rapid import read_rapid
+
+ROOT = Path(__file__).resolve().parent.parent
 
 HAND_WRITTEN = """%%%
   VERSION:1
@@ -91,10 +94,11 @@ def test_a_hand_written_module_is_executed_with_its_lines():
     assert mc.target.config == (0, 0, -1, 1) and mc.target.name == "pEnd" and mc.target.declared.line == 38
     assert (mc.tcp, mc.orientation) == (0.3, pytest.approx(math.radians(250)))
     assert np.allclose(moves[0].joints, np.radians([0, 0, 0, 0, 30, 0]))
-    (tname, T_F_T), = prog.tools
-    assert tname == "tGrip" and np.allclose(T_F_T[:3, 3], [0, 0, 0.1])
-    (fname, T_R_B), = prog.frames
-    assert fname == "wTable" and np.allclose(T_R_B[:3, 3], [0.5, 0, 0.21])  # uframe . oframe
+    (tool,) = prog.tools
+    assert tool.name == "tGrip" and np.allclose(tool.T_F_T[:3, 3], [0, 0, 0.1])
+    (frame,) = prog.frames
+    assert frame.name == "wTable" and np.allclose(frame.T_R_B[:3, 3], [0.5, 0, 0.21])  # uframe . oframe
+    assert [k for k, _ in frame.parts] == ["uframe", "oframe"]
 
 
 def _pose(xyz_mm, q):
@@ -131,8 +135,6 @@ REFUSED = [
     ("    WHILE DInput(di1) = 1 DO\n      WaitTime 1;\n    ENDWHILE\n", 4, "DInput"),
     ("    WHILE TRUE DO\n      MoveJ p, v100, fine, tool0;\n    ENDWHILE\n", 5, "loop"),
     ("    MoveJ \\Conc, p, v100, fine, tool0;\n", 4, "\\conc"),
-    ("    MoveJ p, v100, fine, tStationary;\n", 4, "stationary"),
-    ("    MoveJ p, v100, fine, tool0\\WObj:=wMoving;\n", 4, "moving"),
     ("    GOTO next;\n", 4, "GOTO"),
     ("    MoveJ p, v100, fine, tool0;\n    p := p;\n", 5, "CONST"),
     ("    MoveL Offs(p, 1, 2), v100, fine, tool0;\n", 4, "Offs"),
@@ -141,7 +143,7 @@ REFUSED = [
 
 @pytest.mark.parametrize(("body", "line", "word"), REFUSED, ids=[w for _, _, w in REFUSED])
 def test_outside_the_subset_is_refused_naming_file_line_and_construct(body, line, word, monkeypatch):
-    monkeypatch.setattr("olpsim.program.rapid.MAX_STEPS", 500)  # a runaway loop is refused sooner
+    monkeypatch.setattr("olpsim.codegen.model.MAX_STEPS", 500)  # a runaway loop is refused sooner
     mod = ("MODULE M\n  CONST robtarget p := [[400,0,400],[0,0,1,0],[0,0,0,0],[9E9,9E9,9E9,9E9,9E9,9E9]];\n"
            "  PROC main()\n" + body + "  ENDPROC\n"
            "  PERS tooldata tStationary := [FALSE,[[0,0,100],[1,0,0,0]],[1,[0,0,50],[1,0,0,0],0,0,0]];\n"
@@ -151,6 +153,28 @@ def test_outside_the_subset_is_refused_naming_file_line_and_construct(body, line
         read_rapid(mod, "M.mod")
     assert str(e.value).startswith(f"M.mod:{line}: ")
     assert word.lower() in str(e.value).lower()
+
+
+@pytest.mark.parametrize(("body", "word"), [("    MoveJ p, v100, fine, tStationary;\n", "stationary"),
+                                            ("    MoveJ p, v100, fine, tool0\\WObj:=wMoving;\n", "moving")])
+def test_a_stationary_tool_or_a_moving_work_object_is_read_and_refused_by_the_verification(body, word):
+    """The reader states robhold and ufprog as they are (the read-back sees them); verification refuses
+    them, naming the line, since it models neither."""
+    from olpsim.program.build import build
+    from olpsim.robot import robot_for
+    from olpsim.scene import load_cell
+
+    mod = ("MODULE M\n  CONST robtarget p := [[400,0,400],[0,0,1,0],[0,0,0,0],[9E9,9E9,9E9,9E9,9E9,9E9]];\n"
+           "  PROC main()\n" + body + "  ENDPROC\n"
+           "  PERS tooldata tStationary := [FALSE,[[0,0,100],[1,0,0,0]],[1,[0,0,50],[1,0,0,0],0,0,0]];\n"
+           "  PERS wobjdata wMoving := [FALSE,FALSE,\"\",[[0,0,0],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];\n"
+           "ENDMODULE\n")
+    prog = read_rapid(mod, "M.mod")
+    assert [t.robhold for t in prog.tools] == [word != "stationary"]
+    assert [f.moving for f in prog.frames] == [word == "moving"]
+    cell = load_cell(ROOT / "examples" / "pick_place")
+    with pytest.raises(ProgramReadError, match=rf"^M\.mod:4: .*{word}"):
+        build(prog, cell, robot_for(cell.config))
 
 
 def test_module_level_refusals_name_their_lines():
@@ -219,7 +243,7 @@ def test_an_inform_job_is_executed_with_its_jumps_frames_and_rconf():
     assert [type(s).__name__ for s in prog.steps].count("SetOut") == 3
     wait = next(s for s in prog.steps if isinstance(s, WaitIn))
     assert (wait.signal, wait.value, wait.timeout, wait.at.line) == (2, True, 1.5, 32)
-    assert dict(prog.tools) == {"TOOL1": None}
+    assert {t.name: t.T_F_T for t in prog.tools} == {"TOOL1": None}
 
 
 INFORM_REFUSED = [
@@ -237,7 +261,7 @@ INFORM_REFUSED = [
 
 @pytest.mark.parametrize(("old", "new", "word"), INFORM_REFUSED, ids=[w for _, _, w in INFORM_REFUSED])
 def test_outside_the_inform_subset_is_refused_naming_the_line(old, new, word, monkeypatch):
-    monkeypatch.setattr("olpsim.program.rapid.MAX_STEPS", 500)
+    monkeypatch.setattr("olpsim.codegen.model.MAX_STEPS", 500)
     job = JOB.replace(old, new)
     with pytest.raises(ProgramReadError) as e:
         read_inform(job, "LOOPER.JBI", pl_mm=(5.0,))
@@ -300,7 +324,7 @@ ENDDAT
 
 
 def test_a_krl_program_and_its_data_list_are_executed_with_their_lines():
-    from olpsim.program.krl import read_krl
+    from olpsim.codegen.krl.reader import read_krl
 
     prog = read_krl(KRL_SRC, KRL_DAT, "SHOP.src", "SHOP.dat")
     moves = prog.moves
@@ -319,7 +343,7 @@ def test_a_krl_program_and_its_data_list_are_executed_with_their_lines():
     assert [d.seconds for d in prog.steps if isinstance(d, Dwell)] == [0.25, 0.5, 0.25]
     (wait,) = [s for s in prog.steps if isinstance(s, WaitIn)]
     assert (wait.signal, wait.value) == (4, False)
-    assert dict(prog.tools) == {"TOOL_DATA[1]": None} and "BASE_DATA[1]" in dict(prog.frames)
+    assert {t.name: t.T_F_T for t in prog.tools} == {"TOOL_DATA[1]": None} and prog.frame("BASE_DATA[1]")
 
 
 KRL_REFUSED = [
@@ -336,7 +360,7 @@ KRL_REFUSED = [
 
 @pytest.mark.parametrize(("old", "new", "word"), KRL_REFUSED, ids=[w for _, _, w in KRL_REFUSED])
 def test_outside_the_krl_subset_is_refused_naming_the_line(old, new, word):
-    from olpsim.program.krl import read_krl
+    from olpsim.codegen.krl.reader import read_krl
 
     assert old in KRL_SRC
     with pytest.raises(ProgramReadError) as e:
@@ -392,7 +416,7 @@ P[4]{
 
 
 def test_a_tp_program_is_executed_with_its_file_lines():
-    from olpsim.program.ls import read_ls
+    from olpsim.codegen.ls.reader import read_ls
 
     prog = read_ls(LS, "SHOPLS.LS")
     assert prog.name == "SHOPLS"
@@ -407,7 +431,7 @@ def test_a_tp_program_is_executed_with_its_file_lines():
     assert [s.at.line for s in prog.steps if isinstance(s, SetOut)] == [11, 11]
     (wait,) = [s for s in prog.steps if isinstance(s, WaitIn)]
     assert (wait.signal, wait.value, wait.at.line) == (5, False, 18)
-    assert dict(prog.tools) == {"UT1": None} and "base" in dict(prog.frames)
+    assert {t.name: t.T_F_T for t in prog.tools} == {"UT1": None} and prog.frame("base")
 
 
 LS_REFUSED = [
@@ -423,7 +447,7 @@ LS_REFUSED = [
 
 @pytest.mark.parametrize(("old", "new", "word"), LS_REFUSED, ids=[w for _, _, w in LS_REFUSED])
 def test_outside_the_tp_subset_is_refused_naming_the_line(old, new, word):
-    from olpsim.program.ls import read_ls
+    from olpsim.codegen.ls.reader import read_ls
 
     assert old in LS
     with pytest.raises(ProgramReadError) as e:

@@ -77,7 +77,7 @@ def _emit_unchecked(cell, report) -> dict[str, str]:
         m = have.get(ins.n)
         if m is None or m.joints is None:
             assert last is not None
-            m = SolvedMotion(ins.n, ins, last.joints, last.config, branch=last.branch, via_joints=last.joints,
+            m = SolvedMotion(ins.n, ins, last.joints, branch=last.branch, via_joints=last.joints,
                              via_branch=last.branch)
         motions.append(m)
         last = m

@@ -15,8 +15,8 @@ from olpsim.cli import main
 from olpsim.codegen.urscript.read import read_urscript as post_reader
 from olpsim.program import ProgramReadError, language_of, read_program
 from olpsim.program.build import build
-from olpsim.program.model import WaitIn
-from olpsim.program.urscript import read_urscript
+from olpsim.codegen.model import WaitIn
+from olpsim.codegen.urscript.reader import read_urscript
 from olpsim.robot import robot_for
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -93,7 +93,7 @@ def test_the_golden_program_reads_as_the_posts_own_reader_reads_it():
             assert m.target.T_B_T == pytest.approx(cv.pose_from_ur(s.args["pose"]), abs=1e-12)
     waits = [s for s in prog.steps if isinstance(s, WaitIn)]
     assert [(w.signal, w.value) for w in waits] == [(2, True)] * 4
-    assert dict(prog.tools)[f"set_tcp (line {5})"][:3, 3] == pytest.approx([0, 0, 0.11])
+    assert prog.tool(f"set_tcp (line {5})").T_F_T[:3, 3] == pytest.approx([0, 0, 0.11])
 
 
 def test_the_golden_program_verifies_and_names_its_lines(cell):

@@ -1,19 +1,22 @@
 """The abstract post-processor: fixed hooks over the IR, and what each post knows of its controller.
 
-A concrete post (one per controller language: :mod:`olpsim.codegen.rapid`,
-:mod:`olpsim.codegen.inform`) implements two kinds of abstract members:
+A concrete post (one per controller language, a package ``olpsim/codegen/<language>/`` with
+its post, its reader, its names and dialects) implements two kinds of members:
 
 - the *hooks* that :meth:`PostProcessor.render` calls while it walks the IR once,
   in execution order: ``begin``, ``move_home``, ``move_j``, ``move_l``,
   ``move_c``, ``set_do``, ``wait_di``, ``wait``, ``comment``, ``loop_begin``,
   ``loop_end``, ``finish``. Each appends to the post's own buffers, which
   ``begin`` creates per render, so a post object holds no state between renders;
-- the *controller knowledge*: its ``language`` (the registry key) and file
-  ``extension``, the ``file_names`` a render writes, the ``configuration`` data
-  of a joint solution (ABB confdata, Motoman RCONF) from the IK stage's branch
-  bits, the mark of a file olpsim wrote (``is_generated``), its reader
-  (``read``), the round trip against the verified plan (``compare``) and the
-  controller's own verification ``notes``.
+- the *controller facts*: its ``language`` (the registry key), the file ``extension`` it
+  writes and the ones its reader takes (``reads``), the ``file_names`` a render writes, the
+  configuration data of a joint solution (``config_of``, ``configuration``) and whether a
+  configuration matches it, the mark of a file olpsim wrote (``is_generated``), the
+  resolution of its waits, the cell.toml keys it takes (``check_cell``), its one reader
+  (``read_program``, for the read-back before writing and for ``olpsim verify --program``)
+  and what its files state of every motion, tool and frame (``statement``,
+  ``tool_statement``, ``frame_statements``), which the generic read-back
+  (:mod:`olpsim.codegen.roundtrip`) holds the files to.
 
 Nothing here solves IK or reads a robot model: a post gets everything from the
 :class:`~olpsim.codegen.job.Job` (joints, branch bits and flange poses are the IK
@@ -25,21 +28,42 @@ posts, once.
 from __future__ import annotations
 
 import abc
+import itertools
 import re
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING
 
+import numpy as np
+
+from ..errors import InputError
 from ..plan import ir
 from .errors import GENERATED_MARK, CodegenError
+from .model import DEFAULT_READ, FrameData, ProgramFile, ReadOptions, ToolData
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from ..ik.program import Branch, SolvedMotion, SolvedProgram
     from ..plan.blend import ZoneModel
     from ..robot.spec import RobotSpec
+    from ..scene.config import CellConfig
     from .job import Job
+    from .roundtrip import Difference
 
-__all__ = ["GENERATED_MARK", "CodegenError", "PostProcessor", "fmt", "fmt_g", "split_crlf", "targets_of"]
+#: An axis this close to a quadrant boundary (a multiple of 90 deg; rad) matches a stated
+#: configuration on either side: a program's numbers are rounded (mm to 3 decimals, quaternions
+#: to 6), and a target on a boundary (axis 6 at 0 deg) must not be refused for the rounding of
+#: its file.
+BOUNDARY_RAD = float(np.radians(0.01))
+#: The speed fields of :class:`~olpsim.codegen.model.Move` a post states by default, per kind of
+#: move, from the IR's speed (joint moves: % of each axis's maximum; Cartesian: TCP and
+#: reorientation speed).
+#: Who takes the controller-particular cell.toml keys, for the message refusing one.
+_TAKERS = {"pl_mm": "Motoman INFORM", "dialect": "Motoman INFORM", "max_positions": "Motoman INFORM"}
+SPEED_FIELDS: dict[str, tuple[str, ...]] = {"MoveAbsJ": ("joint_pct",), "MoveJ": ("joint_pct",),
+                                            "MoveL": ("tcp", "orientation"), "MoveC": ("tcp", "orientation")}
+
+__all__ = ["BOUNDARY_RAD", "GENERATED_MARK", "SPEED_FIELDS", "CodegenError", "PostProcessor", "fmt", "fmt_g",
+           "split_crlf", "targets_of"]
 
 
 class PostProcessor(abc.ABC):
@@ -64,26 +88,133 @@ class PostProcessor(abc.ABC):
         (``olpsim emit`` checks them before it verifies); :class:`CodegenError` for a name the
         controller does not accept."""
 
+    #: The extensions (lower case, with the dot) of the files :meth:`read_program` takes.
+    reads: tuple[str, ...] = ()
+    #: The smallest dwell or time-out other than 0 s the language states (s): a shorter one would
+    #: be written as none (:meth:`check_cell` refuses it); 0: any.
+    wait_resolution_s: float = 0.0
+    #: The reader hands on a linear move to a circle's start before each circular move (INFORM's
+    #: three MOVC points): the read-back passes over it where the robot already stands there.
+    arc_start_moves: bool = False
+    #: Joint values of a joint-target move agree within this (deg).
+    tolerance_joint_deg: float = 1e-3
+    #: The cell.toml keys particular to some controllers that this one takes (``pl_mm``,
+    #: ``dialect``, ``max_positions``): :meth:`check_cell` refuses the others where a cell gives them.
+    cell_keys: frozenset[str] = frozenset()
+
     @abc.abstractmethod
+    def config_of(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+        """The configuration the program states with a Cartesian position of these joints (rad,
+        the model's convention) on this branch, as the reader hands it on (``Pose.config``: RAPID
+        confdata, INFORM RCONF, KRL Status and Turn, Fanuc CONFIG); None: the language states
+        none, or the arm has no branch bits."""
+
     def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-        """The controller's configuration data of a joint solution (rad) with its branch bits
-        (``SolvedMotion.branch``), e.g. ``{"confdata": [...]}``; ``{}`` when the
-        controller has none or the arm has no branch bits."""
+        """The configuration data of a joint solution for display (``olpsim ik``), named as the
+        controller names it, e.g. ``{"confdata": [...]}``; ``{}`` when there is none."""
+        c = self.config_of(spec, joints, branch)
+        return {} if c is None else {"configuration": list(c)}
+
+    def config_matches(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None,
+                       want: tuple[int, ...]) -> bool:
+        """Whether joints on a branch have the stated configuration ``want``; an axis within
+        :data:`BOUNDARY_RAD` of a quadrant boundary counts on either side of it."""
+        q = np.asarray(joints, dtype=float)
+        quarter = np.pi / 2
+        near = np.abs(q - quarter * np.round(q / quarter)) < BOUNDARY_RAD
+        choices = [(v - BOUNDARY_RAD, v, v + BOUNDARY_RAD) if close else (v,) for v, close in zip(q, near, strict=True)]
+        return any(self.config_of(spec, np.array(c), branch) == tuple(want) for c in itertools.product(*choices))
 
     @abc.abstractmethod
     def is_generated(self, text: str) -> bool:
         """True if ``text`` (a file of this language) carries :data:`GENERATED_MARK` in the
         header comment, where olpsim writes it."""
 
+    # -- the reader and what the files state ------------------------------------------------
     @abc.abstractmethod
-    def read(self, text: str) -> Any:
-        """The language's reader: the subset this post emits, parsed (its own types); anything
-        outside it is an :class:`~olpsim.errors.InputError` naming the line."""
+    def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:
+        """The language's one reader: ``files`` (name -> text: one program, a KRL ``.src`` with its
+        ``.dat``) executed into the neutral :class:`~olpsim.codegen.model.ProgramFile`; anything
+        it does not read is a :class:`~olpsim.codegen.model.ProgramReadError` naming file:line."""
 
-    @abc.abstractmethod
-    def compare(self, job: Job, files: dict[str, str]) -> list[str]:
-        """Every difference between rendered ``files`` (read back with :meth:`read`) and the
-        verified plan of ``job``: poses, configuration data, sequence; empty when they agree."""
+    def program_files(self, path: Path) -> list[Path]:
+        """The files that make the program at ``path`` (default: that file alone)."""
+        return [path]
+
+    def written_kind(self, ins: ir.Motion) -> str:
+        """The kind of :class:`~olpsim.codegen.model.Move` the reader hands on for a motion this
+        post writes: "MoveAbsJ" for home (joint values), else the IR's."""
+        if isinstance(ins, ir.MoveJ) and ins.target is None:
+            return "MoveAbsJ"
+        return type(ins).__name__
+
+    def checks_config(self, kind: str) -> bool:
+        """Whether the controller holds the program's move of this kind to its stated configuration
+        (the reader's ``check_config``): every move to a Cartesian position by default."""
+        return kind != "MoveAbsJ"
+
+    def statement(self, job: Job, m: SolvedMotion) -> dict[str, object]:
+        """How this post's file says a motion runs: the values of the :class:`~olpsim.codegen.model.Move`
+        fields it writes (:data:`~olpsim.codegen.roundtrip.TIMING_FIELDS`), as the file holds them
+        (rounded as written); a field it does not write is absent. Default: the IR speed's fields
+        of :data:`SPEED_FIELDS` and the zone (None: a stop point)."""
+        ins = m.instruction
+        speed = ins.speed
+        values = {"joint_pct": speed.joint_pct, "tcp": speed.tcp, "orientation": speed.orientation}
+        out: dict[str, object] = {f: values[f] for f in SPEED_FIELDS[self.written_kind(ins)]}
+        out["zone"] = None if ins.zone.fine else ins.zone.radius
+        return out
+
+    def stated_time(self, seconds: float | None) -> float | None:
+        """A dwell or time-out as the file holds it: rounded to :attr:`wait_resolution_s`."""
+        if seconds is None or self.wait_resolution_s <= 0:
+            return seconds
+        return round(round(seconds / self.wait_resolution_s) * self.wait_resolution_s, 9)
+
+    def tool_statement(self, job: Job) -> ToolData:
+        """The tool as the file states it: its name and what it says of it (default: the name of
+        cell.toml's tool and its TCP)."""
+        return ToolData(job.tool.name, job.tool.T_F_T)
+
+    def frame_statements(self, job: Job) -> dict[str, FrameData]:
+        """Per IR frame the moves use, the frame as the file names and states it (default: the
+        IR's name and pose)."""
+        used = {t.frame for m in job.solved.motions for t in targets_of(m.instruction)}
+        return {f: FrameData(f, job.program.frame(f)) for f in sorted(used)}
+
+    def tolerance(self, job: Job) -> tuple[float, float]:
+        """(mm, deg) within which a position read back agrees with the verified one."""
+        from .roundtrip import TOL_DEG, TOL_MM
+
+        return TOL_MM, TOL_DEG
+
+    def check_files(self, job: Job, files: Mapping[str, str]) -> list[Difference]:
+        """What the language requires of its files beyond their statements (line endings, a
+        header, a validator), as differences with the code "file"; none by default."""
+        return []
+
+    def compare(self, job: Job, files: dict[str, str]) -> list[Difference]:
+        """Every difference between rendered ``files`` and the verified job (the read-back,
+        :func:`olpsim.codegen.roundtrip.compare`); empty when they agree."""
+        from .roundtrip import compare
+
+        return compare(self, job, files)
+
+    def check_cell(self, config: CellConfig) -> None:
+        """Refuse (:class:`~olpsim.errors.InputError`, naming the key) what of a cell this controller
+        cannot state: a controller-particular key it does not take (:attr:`cell_keys`), a dwell
+        below :attr:`wait_resolution_s`."""
+        for dotted in sorted(config.given):
+            key = dotted.rpartition(".")[2]
+            if key not in self.cell_keys:
+                raise InputError(f"{config.key(dotted)}: a {self.language} controller has no {key}; the key applies "
+                                 f"to {_TAKERS.get(key, 'other')} controllers")
+        res = self.wait_resolution_s
+        for op in config.operations:
+            if 0.0 < op.wait_s < res:
+                raise InputError(f"{config.key(f'operations.{op.letter}.wait_s')}: {op.wait_s:g} s would be written "
+                                 f"as no wait at all (a {self.language} program states {res:g} s at the finest); "
+                                 f"give 0 or at least {res:g}")
 
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel | None:
         """What this controller can state of a zone (:class:`olpsim.plan.blend.ZoneModel`), for the

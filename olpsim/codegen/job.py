@@ -78,13 +78,18 @@ def job_from_report(report: Report, cell: Cell | None = None, *, spec: RobotSpec
     """The job of a verification report (``report.solved`` is what was verified).
 
     ``cell`` gives the tool load (``cell.config.tool``) and the source name; ``spec``
-    defaults to the report's robot.
+    defaults to the cell's robot with its dialect (cell.toml ``[program] dialect``), else the
+    report's robot.
     """
     from ..version import __version__
 
     if not report.ok:
         raise CodegenError("verification failed: olpsim writes no program for a motion it has not verified")
     solved = cast("SolvedProgram", report.solved)  # what verify checked
+    if spec is None and cell is not None:  # the cell's robot, with its cell.toml dialect
+        from ..robot import robot_for
+
+        spec = robot_for(cell.config)
     if spec is None:
         from ..robot import load_robot
 

@@ -17,7 +17,7 @@ reads "step_5B (MoveL #12)".
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -36,13 +36,16 @@ from .select import (
     continue_along,
     no_solution_finding,
 )
-from .solve import configuration_data, solve
-from .types import Branch, IkSolution, Margins
+from .solve import solve
+from .types import Branch
 
 if TYPE_CHECKING:
     from ..robot.pin_model import Kinematics
     from ..robot.spec import RobotSpec
     from .blend import SolvedCorner
+
+#: A controller's configuration data of joint values (rad) on a branch (its post's ``config_of``).
+Configuration = Callable[[np.ndarray, "Branch | None"], "tuple[int, ...] | None"]
 
 #: Dense sampling of Cartesian moves for continuation: at most this far and this much rotation apart.
 STEP_M = 1e-3
@@ -54,9 +57,7 @@ class SolvedMotion:
     number: int  # the plan's instruction number (ir: execution order, 1-based, as olpsim plan lists it)
     instruction: ir.Motion  # the IR motion
     joints: np.ndarray | None  # at the target, rad (None: no solution)
-    config: dict  # confdata / rconf (l..q) of the target's branch, for verify ({}: none); posts use branch
     via_joints: np.ndarray | None = None  # MoveC: at the circle point
-    via_config: dict | None = None
     path_joints: np.ndarray | None = None  # Cartesian moves: joints at the dense samples (n, 6)
     path_length: float = 0.0  # Cartesian moves: TCP path length, m
     path_angle: float = 0.0  # Cartesian moves: TCP reorientation, rad
@@ -144,12 +145,15 @@ def _at(f: Finding, ins: ir.Motion) -> Finding:
 
 
 def solve_program(program: ir.Program, spec: RobotSpec, *, kin: Kinematics | None = None, pin: Pin = None,
-                  max_jump_rad: float = MAX_JUMP_RAD, pins: Mapping[int, Pin] | None = None) -> SolvedProgram:
+                  max_jump_rad: float = MAX_JUMP_RAD, pins: Mapping[int, Pin] | None = None,
+                  configuration: Configuration | None = None) -> SolvedProgram:
     """One joint solution for every motion of ``program`` (see the module docstring), and its
     wrap-around when it has one. ``pin`` restricts the branch choice of joint moves; by default
     the program's own ``configuration`` (cell.toml ``[motion.configuration]``). ``pins``: a pin per
     joint move, by instruction number, in place of ``pin`` (a read program's stated configuration,
-    :mod:`olpsim.program.configs`)."""
+    :mod:`olpsim.program.configs`). ``configuration``: the controller's configuration data of a
+    solution (its post's ``config_of``), with which the wrap-around is checked to arrive as cycle 1
+    did; None: its branch bits."""
     if pin is None:
         pin = configuration_pin(program.configuration)
     if kin is None:
@@ -170,7 +174,7 @@ def solve_program(program: ir.Program, spec: RobotSpec, *, kin: Kinematics | Non
         if isinstance(ins, ir.MoveJ) and ins.target is None:
             q = np.asarray(ins.joints, dtype=float)
             F_home = _ro(kin.fk(q))
-            out.append(SolvedMotion(number, ins, _ro(q), {}, branch=_branch(spec, q), T_R_F=F_home))
+            out.append(SolvedMotion(number, ins, _ro(q), branch=_branch(spec, q), T_R_F=F_home))
             T_to = F_home @ program.tool
             tcp_R[number] = (T_prev, T_to, None)
             q_prev, T_prev = q, T_to
@@ -188,9 +192,9 @@ def solve_program(program: ir.Program, spec: RobotSpec, *, kin: Kinematics | Non
                     f = Finding(Kind.JOINT_LIMIT, fraction=1.0,
                                 cause=Cause.of("pinned_configuration", sample=0, other_solutions=len(sols)))
                 findings.append(_at(f, ins))
-                out.append(SolvedMotion(number, ins, None, {}, T_R_F=_ro(F_goal)))
+                out.append(SolvedMotion(number, ins, None, T_R_F=_ro(F_goal)))
                 break
-            out.append(SolvedMotion(number, ins, sol.joints, configuration_data(spec, sol), branch=sol.branch,
+            out.append(SolvedMotion(number, ins, sol.joints, branch=sol.branch,
                                     T_R_F=_ro(F_goal)))
             tcp_R[number] = (T_prev, T_goal, None)
             q_prev, T_prev = sol.joints, T_goal
@@ -203,7 +207,7 @@ def solve_program(program: ir.Program, spec: RobotSpec, *, kin: Kinematics | Non
         findings.extend(_at(f, ins) for f in cont.findings)
         F_goal = _ro(T_goal @ T_T_F)
         if not cont.complete:
-            out.append(SolvedMotion(number, ins, None, {}, path_joints=cont.joints, path_length=length,
+            out.append(SolvedMotion(number, ins, None, path_joints=cont.joints, path_length=length,
                                     path_angle=angle, T_R_F=F_goal))
             break
         q = cont.joints[-1]
@@ -219,15 +223,14 @@ def solve_program(program: ir.Program, spec: RobotSpec, *, kin: Kinematics | Non
                                    inside_branch=branch_bits(inside),
                                    kept_branch=branch_bits(branch_of(spec, q_prev)),
                                    value_deg=float(np.degrees(q[j])))), ins))
-                out.append(SolvedMotion(number, ins, None, {}, path_joints=cont.joints, path_length=length,
+                out.append(SolvedMotion(number, ins, None, path_joints=cont.joints, path_length=length,
                                         path_angle=angle, T_R_F=F_goal))
                 break  # no controller gets past this move: nothing after it is meaningful
-        via_q = via_cfg = None
+        via_q = None
         if via_T is not None:  # the dense sample nearest the circle point carries its configuration
             i = int(np.argmin(np.linalg.norm(poses[:, :3, 3] - via_T[:3, 3], axis=1)))
             via_q = _exact(spec, kin, via_T @ T_T_F, cont.joints[i])
-            via_cfg = _config(spec, via_q)
-        out.append(SolvedMotion(number, ins, _ro(q), _config(spec, q), via_q, via_cfg, cont.joints,
+        out.append(SolvedMotion(number, ins, _ro(q), via_q, cont.joints,
                                 length, angle, _branch(spec, q), _branch(spec, via_q) if via_q is not None else None,
                                 F_goal))
         tcp_R[number] = (T_prev, T_goal, via_T)
@@ -242,12 +245,14 @@ def solve_program(program: ir.Program, spec: RobotSpec, *, kin: Kinematics | Non
         findings.extend(more)
     solved = SolvedProgram(program, spec.name, tuple(out), tuple(findings), corners=corners)
     if program.wraparound is not None and not findings:
-        solved = replace(solved, wraparound=solve_wraparound(solved, spec, kin=kin, max_jump_rad=max_jump_rad))
+        solved = replace(solved, wraparound=solve_wraparound(solved, spec, kin=kin, max_jump_rad=max_jump_rad,
+                                                             configuration=configuration))
     return solved
 
 
 def solve_wraparound(solved: SolvedProgram, spec: RobotSpec, *, kin: Kinematics | None = None,
-                     max_jump_rad: float = MAX_JUMP_RAD) -> SolvedProgram | None:
+                     max_jump_rad: float = MAX_JUMP_RAD, configuration: Configuration | None = None
+                     ) -> SolvedProgram | None:
     """The move a loop makes in cycle 2 onwards, from the end of its body back to its first motion
     (``program.wraparound``; cycle 1 comes from home), solved as the controller will run it: a MoveJ
     goes to the joints programmed in cycle 1 (ConfJ: the configuration it was given), a linear or
@@ -272,10 +277,10 @@ def solve_wraparound(solved: SolvedProgram, spec: RobotSpec, *, kin: Kinematics 
     mini = ir.Program(program.name, program.robot, program.tool, program.frames, (start, ins), q_end)
     sub = solve_program(mini, spec, kin=kin, max_jump_rad=max_jump_rad)
     found = [_wrapped(f, wrap) for f in sub.findings]
-    if not found and not isinstance(wrap, ir.MoveJ) and sub.motions[-1].config != first.config:
+    arrives, programmed = _configuration(sub.motions[-1], configuration), _configuration(first, configuration)
+    if not found and not isinstance(wrap, ir.MoveJ) and arrives != programmed:
         found = [_wrapped(Finding(Kind.CONFIG_FLIP, cause=Cause.of(
-            "loop_configuration", arrives=_config_pairs(sub.motions[-1].config),
-            programmed=_config_pairs(first.config))), wrap)]
+            "loop_configuration", arrives=arrives, programmed=programmed)), wrap)]
     return replace(sub, findings=tuple(found), notes=())  # its positions are the body's: noted there
 
 
@@ -284,9 +289,16 @@ def _wrapped(f: Finding, wrap: ir.Motion) -> Finding:
     return replace(_at(f, wrap), t_s=None, wraparound=True)
 
 
-def _config_pairs(config: dict) -> tuple:
-    """Configuration data (``{"confdata": [...]}``) as a finding's cause carries it."""
-    return tuple((k, tuple(int(x) for x in v)) for k, v in sorted(config.items()))
+def _configuration(m: SolvedMotion, configuration: Configuration | None) -> tuple:
+    """A solution's configuration as a finding's cause carries it: the controller's data, else
+    its branch bits (name, value)."""
+    if m.joints is None:
+        return ()
+    if configuration is not None:
+        c = configuration(m.joints, m.branch)
+        if c is not None:
+            return tuple(int(v) for v in c)
+    return tuple(int(v) for v in branch_bits(m.branch)) if m.branch is not None else ()
 
 
 def _ro(q) -> np.ndarray:
@@ -307,8 +319,3 @@ def _exact(spec, kin, T_R_F, q_near) -> np.ndarray:
 def _branch(spec, q) -> Branch | None:
     """The branch bits of joint values from their geometry (None for an arm without OPW parameters)."""
     return branch_of(spec, q) if spec.closed_form else None
-
-
-def _config(spec, q) -> dict:
-    """Configuration data of joint values that came from a continuation (branch from geometry)."""
-    return configuration_data(spec, IkSolution(q, _branch(spec, q), Margins(limit=0.0)))

@@ -20,13 +20,12 @@ import numpy as np
 if TYPE_CHECKING:
     from ..robot.spec import RobotSpec
 
-from .. import conventions as cv
 from . import closed
 from .opw import turn_offsets
 from .types import Branch, IkSolution, Margins, OpwBatch, T_M_F_from_T_R_F, T_R_F_from_T_M_F
 
 __all__ = ["LIMIT_EPS", "Branch", "IkSolution", "Margins", "OpwBatch", "T_M_F_from_T_R_F", "T_R_F_from_T_M_F",
-           "configuration_data", "solve", "solve_opw_batch", "solve_opw_batch_M"]
+           "solve", "solve_opw_batch", "solve_opw_batch_M"]
 
 #: Joint values this far (rad) outside a limit are taken as on it (IK round-off).
 LIMIT_EPS = 1e-10
@@ -166,32 +165,6 @@ def solve(spec: RobotSpec, T_R_F: np.ndarray, *, kin=None, **dls_options) -> tup
     from .dls import solve_dls
 
     return solve_dls(spec, T_R_F, kin=kin, **dls_options)
-
-
-def configuration_data(spec: RobotSpec, sol: IkSolution) -> dict:
-    """The configuration of a solution as the controller's data: ``{"confdata": [...]}`` for
-    RAPID, ``{"rconf": [...]}`` (the six fields l..q, no dialect padding) for INFORM,
-    ``{"status_turn": [S, T]}`` for KRL,
-    ``{"config": "F U T, t4, t5, t6"}`` for Fanuc TP, ``{}``
-    for other languages or arms without branch bits.
-
-    Only what fills ``SolvedMotion.config`` for the verify stage's loop check. The posts
-    encode a solution themselves from its branch bits, in their dialect
-    (``olpsim.codegen.base.PostProcessor.configuration``, which ``olpsim ik`` prints);
-    this goes when verify compares branches."""
-    if sol.branch is None:
-        return {}
-    if spec.language == "rapid":
-        return {"confdata": list(cv.abb_confdata(sol.joints, sol.branch.rear, sol.branch.elbow_down))}
-    if spec.language == "ls":  # default turn joints; the post applies its dialect's
-        q = spec.to_controller(sol.joints)
-        return {"config": cv.fanuc_config(q, sol.branch.rear, sol.branch.elbow_down)}
-    if spec.language == "inform":
-        return {"rconf": list(cv.motoman_rconf(sol.joints, sol.branch.rear, sol.branch.elbow_down))}
-    if spec.language == "krl":
-        return {"status_turn": [cv.kuka_status(sol.joints, sol.branch.rear, sol.branch.elbow_down),
-                                cv.kuka_turn(sol.joints)]}
-    return {}
 
 
 # --- one pose: the same equations in scalar Python (numpy's per-call overhead dominates a

@@ -1,6 +1,6 @@
 """A read program mapped onto the cell: the motion program (IR) the IK stage and verification take.
 
-:func:`build` turns a :class:`~olpsim.program.model.ProgramFile` into the same
+:func:`build` turns a :class:`~olpsim.codegen.model.ProgramFile` into the same
 :class:`olpsim.plan.ir.Program` the plan stage makes for a cell, so that the program is
 solved and verified by the stages as they are (:func:`olpsim.pipeline.verify_program`):
 
@@ -28,8 +28,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import spatial as sp
+from ..codegen.model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, WaitIn, Where
 from ..plan import ir
-from .model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, WaitIn, Where
 
 if TYPE_CHECKING:
     from ..robot.spec import RobotSpec
@@ -65,12 +65,16 @@ def _tool(prog: ProgramFile, cell: Cell, notes: list[str]) -> np.ndarray:
     tcfg = cell.config.tool
     cell_T = np.asarray(tcfg.T_F_T)
     chosen: np.ndarray | None = None
-    for name, T in prog.tools:
+    for tool in prog.tools:
+        name, T = tool.name, tool.T_F_T
         at = _first_use(prog, "tool", name)
+        if not tool.robhold:
+            raise ProgramReadError(f"{at}: tool {name} is stationary (robhold FALSE): olpsim verifies a tool the robot "
+                                   "holds")
         if T is None:
-            numbered = prog.language in ("inform", "ls", "urscript") or name.upper().startswith("TOOL_DATA[")
+            numbered = tool.number is not None
             if numbered or name.lower() == tcfg.name.lower():
-                T = cell_T  # INFORM, TP (and KRL's TOOL_DATA[n]) name tools by number only: the cell's one tool
+                T = cell_T  # a tool by number (INFORM, TP, KRL's TOOL_DATA[n], UR's installation TCP): the cell's one
                 if numbered:
                     notes.append(f"{at}: {name} is taken to be cell.toml's tool {tcfg.name!r}")
             else:
@@ -108,11 +112,16 @@ def _frames(prog: ProgramFile, cell: Cell, spec: RobotSpec, notes: list[str]) ->
     by_name = {f.name.lower(): T_R_U @ np.asarray(f.T_U_B) for f in cell.frames}
     users = _user_numbers(cell)
     out: dict[str, np.ndarray] = {}
-    for name, T in prog.frames:
+    for fd in prog.frames:
+        name, T = fd.name, fd.T_R_B
         at = _first_use(prog, "frame", name)
+        if fd.robot_held or fd.moving or fd.unit:
+            what = "held by the robot" if fd.robot_held else f"moved by mechanical unit {fd.unit!r}" if fd.unit else \
+                "moving (ufprog FALSE)"
+            raise ProgramReadError(f"{at}: work object {name} is {what}: olpsim verifies fixed frames only")
         key = name.lower()
-        if name.startswith("UF#") or name.upper().startswith("BASE_DATA["):
-            n = int(name[3:]) if name.startswith("UF#") else int(name[10:-1])
+        n = fd.number
+        if n is not None:
             if n not in users:
                 raise ProgramReadError(f"{at}: user frame {n} is none of the cell's frames "
                                        f"({', '.join(f'{k}={v}' for k, v in sorted(users.items())) or 'none'}; "

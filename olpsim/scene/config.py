@@ -67,10 +67,6 @@ MAX_EULER_DEG = 360.0
 WHY_EULER = "a whole turn"
 MAX_IO = 9999
 WHY_IO = "a bound chosen: no manual read gives the range of INFORM's OT#()/IN#() or RAPID's signal numbers"
-#: The smallest dwell each language states other than 0 s (docs/cell_toml.md, "Bounds"): a shorter
-#: one would be written as 0 (INFORM: TIMER T=0.00), so the program would not hold what was verified.
-WAIT_RESOLUTION_S = {"rapid": (0.001, "RAPID's WaitTime resolves 0.001 s"),
-                     "inform": (0.01, "INFORM's TIMER T= is written with 2 decimals")}
 
 
 @dataclass(frozen=True)
@@ -181,6 +177,14 @@ class CellConfig:
     frame_numbers: tuple[tuple[str, int], ...] = ()
     # [calibration]: the fit bound and the measured poses the scene applies (docs/calibration.md)
     calibration: CalibrationConfig = CalibrationConfig()
+    #: The controller-particular keys the file gives ("program.pl_mm", ...), which the cell's posts
+    #: check (:meth:`olpsim.codegen.base.PostProcessor.check_cell`), and how messages name the file.
+    given: frozenset[str] = frozenset()
+    where: str = "cell.toml"
+
+    def key(self, dotted: str) -> str:
+        """``file: dotted.key``, as messages name a key of this cell.toml."""
+        return f"{self.where}: {dotted}"
 
     def operation(self, letter: str) -> Operation:
         for op in self.operations:
@@ -212,18 +216,13 @@ def _turn(t: Table, k: str, default: float, lo: float = 0.0, lo_open: bool = Fal
     return t.num(k, default, lo=lo, hi=MAX_TURN_DEG, lo_open=lo_open, why_lo=why_lo, why_hi=WHY_TURN)
 
 
-def _wait(sub: Table, default: float, langs: tuple[str, ...]) -> float:
-    """``wait_s``: 0 (no dwell) or a dwell every language of the cell can state, at most an hour."""
-    v = sub.num("wait_s", default, lo=0.0, hi=MAX_WAIT_S, why_hi=WHY_WAIT)
-    for lang in langs:
-        res, why = WAIT_RESOLUTION_S.get(lang, (0.0, ""))
-        if 0.0 < v < res:
-            raise InputError(f"{sub.key('wait_s')}: {v:g} s would be written as no wait at all ({why}); give 0 or "
-                             f"at least {res:g}")
-    return v
+def _wait(sub: Table, default: float) -> float:
+    """``wait_s``: 0 (no dwell) or a dwell of at most an hour (what each language can state of it,
+    its post checks: :meth:`olpsim.codegen.base.PostProcessor.check_cell`)."""
+    return sub.num("wait_s", default, lo=0.0, hi=MAX_WAIT_S, why_hi=WHY_WAIT)
 
 
-def _operations(t: Table, langs: tuple[str, ...] = ()) -> tuple[Operation, ...]:
+def _operations(t: Table) -> tuple[Operation, ...]:
     ops = {op.letter: op for op in DEFAULT_OPERATIONS}
     for letter in t.keys():
         sub = t.table(letter)
@@ -235,7 +234,7 @@ def _operations(t: Table, langs: tuple[str, ...] = ()) -> tuple[Operation, ...]:
             sub.choice("kind", base.kind, OP_KINDS),
             sub.int("do", base.do, lo=0, hi=MAX_IO, why_hi=WHY_IO),
             sub.bool("value", base.value),
-            _wait(sub, base.wait_s, langs),
+            _wait(sub, base.wait_s),
             sub.opt_int("wait_di", 0, hi=MAX_IO, why_hi=WHY_IO),
             sub.bool("wait_di_value", True),
         )
@@ -254,7 +253,7 @@ def _quat(q) -> tuple[float, float, float, float]:
     return w, x, y, z
 
 
-def _tool(t: Table, langs: tuple[str, ...] = ()) -> ToolConfig:
+def _tool(t: Table) -> ToolConfig:
     xyz = t.vec("xyz_mm", (0.0, 0.0, 0.0), 3, most=MAX_OFFSET_MM, why=WHY_OFFSET)
     if t.has("rpy_deg") and t.has("quat_wxyz"):
         raise InputError(f"{t.where}: give rpy_deg or quat_wxyz, not both")
@@ -274,8 +273,7 @@ def _tool(t: Table, langs: tuple[str, ...] = ()) -> ToolConfig:
         xyz_mm=_vec3(xyz),
         quat_wxyz=_quat(sp.matrix_to_quat(R)),
         T_F_T=T,
-        mass_kg=t.num("mass_kg", 0.5, lo=0.0, hi=MAX_MASS_KG, lo_open="rapid" in langs,
-                      why_lo="RAPID's tooldata needs a load mass", why_hi=WHY_MASS),
+        mass_kg=t.num("mass_kg", 0.5, lo=0.0, hi=MAX_MASS_KG, why_hi=WHY_MASS),
         cog_mm=_vec3(t.vec("cog_mm", (0.0, 0.0, 0.0), 3, most=MAX_OFFSET_MM, why=WHY_OFFSET)),
         grasp_tolerance_mm=t.num("grasp_tolerance_mm", 5.0, lo=0.0, hi=MAX_LENGTH_MM, why_hi=WHY_LENGTH),
     )
@@ -366,21 +364,12 @@ def config_from_dict(d: dict, where: str = "cell.toml", robot: str | None = None
     cycles = prog.int("cycles", 1, lo=1, hi=MAX_CYCLES)
     max_positions = prog.int("max_positions", MOTOMAN_MAX_POSITIONS, lo=1, hi=MOTOMAN_MAX_POSITIONS)
     frame = prog.str("frame", "")
+    # Keys particular to some controllers: read here, checked by the cell's posts (check_cell) when
+    # the pipeline reads the cell.
+    given = frozenset(f"program.{k}" for k in ("dialect", "pl_mm", "max_positions") if prog.has(k))
     dialect = prog.str("dialect", "")
-    if dialect:
-        from ..conventions import MOTOMAN_DIALECTS
-
-        if spec.language != "inform":
-            raise InputError(f"{prog.key('dialect')}: {spec.name} speaks {spec.language}; a dialect applies to "
-                             "Motoman INFORM controllers")
-        if dialect not in MOTOMAN_DIALECTS:
-            raise InputError(f"{prog.key('dialect')}: {dialect!r} is not a known Motoman controller; known: "
-                             f"{', '.join(MOTOMAN_DIALECTS)}")
     pl_mm: tuple[float, ...] = ()
     if prog.has("pl_mm"):
-        if spec.language != "inform":
-            raise InputError(f"{prog.key('pl_mm')}: {spec.name} speaks {spec.language}; position levels apply to "
-                             "Motoman INFORM controllers")
         pl_mm = prog.vec("pl_mm", (), 8, most=MAX_LENGTH_MM, why=WHY_LENGTH)
         if any(v <= 0 for v in pl_mm) or any(b <= a for a, b in zip(pl_mm, pl_mm[1:], strict=False)):
             raise InputError(f"{prog.key('pl_mm')}: the corner distances of PL=1..8 must be positive and increasing, "
@@ -420,9 +409,9 @@ def config_from_dict(d: dict, where: str = "cell.toml", robot: str | None = None
     cfg = CellConfig(
         source=source, robot=spec.name, expect=expect, program_name=name, languages=langs,
         cycles=cycles, frame=frame, dialect=dialect, max_positions=max_positions, pl_mm=pl_mm,
-        frame_numbers=tuple(frame_numbers),
+        frame_numbers=tuple(frame_numbers), given=given, where=where,
         motion=_motion(top.table("motion"), spec),
-        operations=_operations(top.table("operations"), langs), tool=_tool(top.table("tool"), langs),
+        operations=_operations(top.table("operations")), tool=_tool(top.table("tool")),
         verify=verify, path=path, risk=risk, mesh=mesh, calibration=_calibration(top.table("calibration")),
     )
     top.done()

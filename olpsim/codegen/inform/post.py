@@ -71,6 +71,7 @@ from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
 from ..job import Job
+from ..model import DEFAULT_READ
 from .dialects import dialect, job_name
 from .jbi import Instruction, read_jbi
 from .jbi import Job as JbiJob
@@ -91,6 +92,21 @@ COMMENT_CHARS = 29  # RoboDK chunks job comments to 29 characters (pendant width
 class InformPost(PostProcessor):
     language = "inform"
     extension = ".JBI"
+    reads = (".jbi",)
+    wait_resolution_s = 0.01  # TIMER T= and WAIT ... T= are written with 2 decimals
+    cell_keys = frozenset({"pl_mm", "dialect", "max_positions"})
+
+    def config_of(self, spec, joints, branch):
+        """RCONF ``l..q`` (the first six fields, every dialect's)."""
+        if branch is None:
+            return None
+        return tuple(int(v) for v in cv.motoman_rconf(joints, branch.rear, branch.elbow_down))[:6]
+
+    def read_program(self, files, options=DEFAULT_READ):
+        from .reader import read_inform
+
+        (name, text), = files.items()
+        return read_inform(text, name, pl_mm=options.pl_mm, pulses_per_deg=options.pulses_per_deg)
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name: str, spec: RobotSpec) -> list[str]:

@@ -40,6 +40,7 @@ from ... import conventions as cv
 from ...plan import ir
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, fmt_g
 from ..job import Job
+from ..model import DEFAULT_READ
 from .names import KRL_MAX_IDENT, KrlNames, krl_ident, krl_ident_ok
 from .read import KrlProgram, read_krl
 
@@ -75,6 +76,36 @@ def program_name(raw: str) -> str:
 class KrlPost(PostProcessor):
     language = "krl"
     extension = ".src"
+    reads = (".src", ".dat")
+
+    def config_of(self, spec, joints, branch):
+        """Status and Turn."""
+        if branch is None:
+            return None
+        return (cv.kuka_status(joints, branch.rear, branch.elbow_down), cv.kuka_turn(joints))
+
+    def program_files(self, path):
+        """The ``.src`` and its data list ``.dat`` beside it (same name, any case)."""
+        from ..model import ProgramReadError
+
+        def beside(ext):
+            for p in sorted(path.parent.glob("*")) if path.parent.is_dir() else []:
+                if p.stem.lower() == path.stem.lower() and p.suffix.lower() == ext:
+                    return p
+            return None
+
+        src = path if path.suffix.lower() != ".dat" else beside(".src")
+        if src is None:
+            raise ProgramReadError(f"{path}: a data list without its program {path.stem}.src beside it")
+        dat = beside(".dat")
+        return [src] + ([dat] if dat is not None else [])
+
+    def read_program(self, files, options=DEFAULT_READ):
+        from .reader import read_krl as read_program_krl
+
+        src = next(k for k in files if k.lower().endswith(".src"))
+        dat = next((k for k in files if k.lower().endswith(".dat")), None)
+        return read_program_krl(files[src], files[dat] if dat else None, src, dat or "")
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:

@@ -41,7 +41,7 @@ class _Post(Protocol):
 
     def home_joints(self, m: SolvedMotion) -> np.ndarray: ...
 
-    def config_of(self, m: SolvedMotion, joints: np.ndarray | None, branch: Branch | None) -> str: ...
+    def config_text(self, m: SolvedMotion, joints: np.ndarray | None, branch: Branch | None) -> str: ...
 
 
 def compare_job(post: _Post, job: Job, files: dict[str, str]) -> list[str]:
@@ -131,7 +131,7 @@ def compare_job(post: _Post, job: Job, files: dict[str, str]) -> list[str]:
                                    f"from the verified {want.round(3).tolist()} (controller values)")
             else:
                 check_target(st, st.args["p"], ev.target.T_B_T, ev.target.frame,
-                             post.config_of(m, m.joints, m.branch), m.name)
+                             post.config_text(m, m.joints, m.branch), m.name)
             if abs(st.args["pct"] - ev.speed.joint_pct) > 1e-9:
                 out.append(f"{where}: {st.args['pct']}% where the plan has {ev.speed.joint_pct} %")
         elif isinstance(ev, (ir.MoveL, ir.MoveC)):
@@ -143,9 +143,9 @@ def compare_job(post: _Post, job: Job, files: dict[str, str]) -> list[str]:
             assert ev.target is not None
             if isinstance(ev, ir.MoveC):
                 check_target(st, st.args["via"], ev.via.T_B_T, ev.via.frame,
-                             post.config_of(m, m.via_joints, m.via_branch), m.name + " circle point")
+                             post.config_text(m, m.via_joints, m.via_branch), m.name + " circle point")
             check_target(st, st.args["p"], ev.target.T_B_T, ev.target.frame,
-                         post.config_of(m, m.joints, m.branch), m.name)
+                         post.config_text(m, m.joints, m.branch), m.name)
             if abs(st.args["mm"] - ev.speed.tcp * 1000) > 1e-6:
                 out.append(f"{where}: {st.args['mm']}mm/sec where the plan has {ev.speed.tcp * 1000} mm/s")
     rest = next_statement()

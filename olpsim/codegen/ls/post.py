@@ -49,6 +49,7 @@ from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
 from ..job import Job
+from ..model import DEFAULT_READ
 from .dialects import dialect, program_name
 
 if TYPE_CHECKING:
@@ -70,6 +71,22 @@ ZONE_WHY = ("FINE: a CNT value (0-100) is not a distance and the controller's co
 class LsPost(PostProcessor):
     language = "ls"
     extension = ".LS"
+    reads = (".ls",)
+
+    def config_of(self, spec, joints, branch):
+        """N/F from J5, U/D, T/B, then the turns of J4-J6."""
+        if branch is None:
+            return None
+        q = np.asarray(joints, dtype=float)
+        flip_n = int(round(float(np.degrees(q[4])), 9) < 0.0)
+        return (flip_n, int(bool(branch.elbow_down)), int(bool(branch.rear)),
+                *(cv.fanuc_turn(q[j]) for j in cv.FANUC_TURN_JOINTS))
+
+    def read_program(self, files, options=DEFAULT_READ):
+        from .reader import read_ls
+
+        (name, text), = files.items()
+        return read_ls(text, name)
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:
@@ -202,7 +219,7 @@ class LsPost(PostProcessor):
         ]
         return i
 
-    def config_of(self, m: SolvedMotion, joints: np.ndarray | None, branch: Branch | None) -> str:
+    def config_text(self, m: SolvedMotion, joints: np.ndarray | None, branch: Branch | None) -> str:
         """The CONFIG of one verified solution of ``m`` (its target's or its circle point's)."""
         c = self.configuration(self.job.spec, joints, branch).get("config") if joints is not None else None
         if c is None:
@@ -274,7 +291,7 @@ class LsPost(PostProcessor):
         ins = m.instruction
         assert ins.target is not None  # render() sends a move without target to move_home
         self.frame_for(ins.target.frame)
-        i = self.cartesian(ins.target.frame, ins.target.T_B_T, self.config_of(m, m.joints, m.branch), m.name)
+        i = self.cartesian(ins.target.frame, ins.target.T_B_T, self.config_text(m, m.joints, m.branch), m.name)
         self.emit(f"{op} P[{i}] {speed} {self.term(ins.zone, m.name)}    ")
 
     def move_c(self, m: SolvedMotion) -> None:
@@ -285,9 +302,9 @@ class LsPost(PostProcessor):
             raise CodegenError(f"{m.name}: the circle point and the end are in different frames "
                                f"({ins.via.frame}, {ins.target.frame}); one C move has one user frame")
         self.frame_for(ins.target.frame)
-        via = self.cartesian(ins.via.frame, ins.via.T_B_T, self.config_of(m, m.via_joints, m.via_branch),
+        via = self.cartesian(ins.via.frame, ins.via.T_B_T, self.config_text(m, m.via_joints, m.via_branch),
                              m.name + " circle point")
-        end = self.cartesian(ins.target.frame, ins.target.T_B_T, self.config_of(m, m.joints, m.branch), m.name)
+        end = self.cartesian(ins.target.frame, ins.target.T_B_T, self.config_text(m, m.joints, m.branch), m.name)
         self.emit(f"C P[{via}]    ")
         self.emit(f":  P[{end}] {self.mm_sec(ins, m.name)} {self.term(ins.zone, m.name)}    ")
 

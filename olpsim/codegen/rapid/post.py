@@ -53,21 +53,27 @@ Decisions (sources in docs/conventions.md §3):
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ... import conventions as cv
+from ...errors import InputError
 from ...plan import ir
 from ...plan.ir import BASE_FRAME
-from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, fmt_g, targets_of
+from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, fmt_g, split_crlf, targets_of
 from ..job import Job
+from ..model import DEFAULT_READ, FrameData, ProgramFile, ReadOptions, ToolData
 from .names import RapidNames
-from .read import Module, read_rapid
+from .reader import read_rapid
 
 if TYPE_CHECKING:
     from ...ik.program import Branch, SolvedMotion
     from ...robot.spec import RobotSpec
+    from ...scene.config import CellConfig
+    from ..roundtrip import Difference
 
 #: Predefined speeddata (v_tcp mm/s; all [v, 500, 5000, 1000]) and zonedata radii (mm).
 PREDEFINED_SPEEDS = (5, 10, 20, 30, 40, 50, 60, 80, 100, 150, 200, 300, 400, 500, 600, 800, 1000, 1500,
@@ -116,29 +122,92 @@ def _module_names(program_name: str) -> tuple[RapidNames, str, str]:
 class RapidPost(PostProcessor):
     language = "rapid"
     extension = ".mod"
+    reads = (".mod", ".modx", ".prg")
+    wait_resolution_s = 0.001  # WaitTime and \\MaxTime are written with 3 decimals
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name: str, spec: RobotSpec) -> list[str]:
         return [_module_names(program_name)[2] + self.extension]
 
-    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-        """``{"confdata": [cf1, cf4, cf6, cfx]}`` (:func:`olpsim.conventions.abb_confdata`)."""
+    def config_of(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+        """confdata ``cf1, cf4, cf6, cfx`` (:func:`olpsim.conventions.abb_confdata`)."""
         if branch is None:
-            return {}
-        return {"confdata": list(cv.abb_confdata(joints, branch.rear, branch.elbow_down))}
+            return None
+        return tuple(int(v) for v in cv.abb_confdata(joints, branch.rear, branch.elbow_down))
+
+    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
+        """``{"confdata": [cf1, cf4, cf6, cfx]}``."""
+        c = self.config_of(spec, joints, branch)
+        return {} if c is None else {"confdata": list(c)}
 
     def is_generated(self, text: str) -> bool:
         """A ``!`` comment with :data:`GENERATED_MARK` in the module's first lines."""
         lines = [s.strip() for s in text.splitlines()[:HEADER_LINES]]
         return any(s.startswith("!") and GENERATED_MARK in s for s in lines)
 
-    def read(self, text: str) -> Module:
-        return read_rapid(text)
+    def check_cell(self, config: CellConfig) -> None:
+        super().check_cell(config)
+        if config.tool.mass_kg <= 0:
+            raise InputError(f"{config.key('tool.mass_kg')}: RAPID's tooldata needs a load mass above 0 kg")
 
-    def compare(self, job: Job, files: dict[str, str]) -> list[str]:
-        from .compare import compare_module
+    # -- the reader and what the module states ----------------------------------------
+    def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:
+        if len(files) != 1:
+            raise CodegenError(f"a RAPID program here is one module, got {len(files)}: {', '.join(sorted(files))}")
+        (name, text), = files.items()
+        return read_rapid(text, name, options.max_steps)
 
-        return compare_module(self, job, files)
+    def check_files(self, job: Job, files: Mapping[str, str]) -> list[Difference]:
+        """CRLF throughout, as RobotStudio saves modules (ABB tech-community thread 1144: CR CR LF
+        from RobotStudio 5.08 was refused by 5.07 controllers)."""
+        from ..model import Where
+        from ..roundtrip import Difference
+
+        out = []
+        for name, text in files.items():
+            problems: list[str] = []
+            split_crlf(text, problems, "RobotStudio saves modules with CRLF")
+            out += [Difference("file", None, Where(name, 1), "CRLF line endings", p) for p in problems[:1]]
+        return out
+
+    def statement(self, job: Job, m: SolvedMotion) -> dict[str, object]:
+        """Joint moves: ``v1000`` with the verified duration ``\\T`` (the first move to home, of no
+        verified duration: ``v100``); Cartesian moves: their speeddata; every speeddata's
+        ``v_leax, v_reax`` 5000 mm/s and 1000 deg/s; zones as :meth:`zone` declares them."""
+        ins = m.instruction
+        out: dict[str, object] = {"speed_data": (5.0, math.radians(1000.0))}
+        if isinstance(ins, ir.MoveJ):
+            t = job.durations.get(m.number, 0.0)
+            first = ins.target is None and m.number == job.solved.motions[0].number and t <= 1e-6
+            out.update(tcp=0.1 if first else 1.0, orientation=math.radians(500.0),
+                       duration=None if first else round(max(t, 0.001), 3))
+        else:
+            v, ori = round(ins.speed.tcp * 1000.0, 3), round(float(np.degrees(ins.speed.orientation)), 3)
+            out.update(tcp=v / 1000.0, orientation=math.radians(ori))
+        if ins.zone.fine:
+            out.update(zone=None, zone_data=())
+        else:
+            r = round(ins.zone.radius * 1000.0, 3)
+            ang = math.radians(round(0.15 * r, 4))
+            out.update(zone=r / 1000.0, zone_data=(r / 1000.0, r / 1000.0, ang, r / 1000.0, ang))
+        return out
+
+    def tool_statement(self, job: Job) -> ToolData:
+        t = job.tool
+        post = RapidPost()
+        post.begin(job)
+        cx, cy, cz = (round(v, 3) / 1000.0 for v in t.cog_mm)
+        return ToolData(post.tool, t.T_F_T, round(t.mass_kg, 3), (cx, cy, cz), (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+
+    def frame_statements(self, job: Job) -> dict[str, FrameData]:
+        post = RapidPost()
+        post.begin(job)
+        eye = np.eye(4)
+        out = {}
+        for frame, name in post.wobj.items():
+            T = eye if name == WOBJ0 else np.asarray(job.program.frame(frame))
+            out[frame] = FrameData(name, T, (("uframe", T), ("oframe", eye)))
+        return out
 
     # -- set-up ---------------------------------------------------------------------
     def begin(self, job: Job) -> None:

@@ -43,6 +43,7 @@ from ...plan import ir
 from ...plan.blend import ZoneModel
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt
 from ..job import Job
+from ..model import DEFAULT_READ
 from .motion import joint_speed, lead_speed, num, predecessors, tcp_in_base, tcp_speed
 from .read import UrProgram, read_urscript
 
@@ -92,6 +93,16 @@ def joints_lit(q) -> str:
 class UrScriptPost(PostProcessor):
     language = "urscript"
     extension = ".script"
+    reads = (".script",)
+
+    def config_of(self, spec, joints, branch):
+        return None
+
+    def read_program(self, files, options=DEFAULT_READ):
+        from .reader import read_urscript as read_program_ur
+
+        (name, text), = files.items()
+        return read_program_ur(text, name)
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:

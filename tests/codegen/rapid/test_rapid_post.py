@@ -12,20 +12,16 @@ import pytest
 
 from olpsim import conventions as cv
 from olpsim import spatial as sp
-from olpsim.codegen import CodegenError, Job, ToolLoad, job_from_report, render
+from olpsim.codegen import CodegenError, Job, ToolLoad, compare, job_from_report, render
 from olpsim.codegen.rapid.names import RAPID_RESERVED, RapidNames, rapid_ident_ok
-from olpsim.codegen.rapid.read import RapidReadError, read_rapid
-from olpsim.codegen.readback import compare
+from olpsim.codegen.rapid.reader import read_rapid
 from olpsim.ik.program import solve_program
 from olpsim.pipeline import check
 from olpsim.plan import ir
 from olpsim.robot import load_robot
 from olpsim.scene import load_cell
 
-ROOT = Path(__file__).resolve().parent.parent
-from _shared import fixtures_dir  # noqa: E402
-
-FIXTURES = fixtures_dir("rapid").parent
+ROOT = Path(__file__).resolve().parents[3]
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}
 DOWN = sp.quat_to_matrix([0.0, 0.0, 1.0, 0.0])
 IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
@@ -84,33 +80,38 @@ def text_of(files) -> str:
 
 # --- the bundled example -------------------------------------------------------------
 
+DECL = re.compile(r"^\s*LOCAL (?:PERS|CONST) (\w+) (\w+) := (.*);$")
+
+
+def declared(text: str) -> dict[str, tuple[str, str]]:
+    """name -> (type, value) of the module's declarations, read here without the reader."""
+    return {m.group(2): (m.group(1), m.group(3)) for ln in text.splitlines() if (m := DECL.match(ln))}
+
+
 def test_one_module_named_like_the_program(pick):
     _, _, _, files = pick
     assert list(files) == ["PICKPLACE.mod"]
-    mod = read_rapid(text_of(files))
-    assert mod.name == "PICKPLACE" and mod.proc == "main"
-    assert mod.name.upper() != mod.proc.upper()
+    text = text_of(files)
+    assert read_rapid(text).name == "PICKPLACE" and "  PROC main()" in text.splitlines()
 
 
 def test_round_trip_every_target_and_confdata(pick):
     _, report, job, files = pick
     assert compare(job, files) == []
     # and independently of compare(): every robtarget against the verified plan
-    mod = read_rapid(text_of(files))
-    rob = mod.of_type("robtarget")
-    moves = [s for s in mod.statements if s.op in ("MoveJ", "MoveL")]
+    prog = read_rapid(text_of(files))
+    moves = [m for m in prog.moves if m.kind in ("MoveJ", "MoveL")]
     cart = [m for m in report.solved.motions if m.instruction.target is not None]
     assert len(moves) == len(cart) == 18  # 6 steps: approach, target, retract
     for st, m in zip(moves, cart, strict=True):
-        xyz, q, conf, extax = rob[st.args["targets"][0]]
-        T = cv.pose_from_abb(xyz, q)
-        want = m.instruction.target.T_B_T
+        T, want = st.target.T_B_T, m.instruction.target.T_B_T
         assert np.linalg.norm(T[:3, 3] - want[:3, 3]) * 1000 <= 1e-3
         assert np.degrees(sp.angle_between(T[:3, :3], want[:3, :3])) <= 1e-3
-        assert [int(v) for v in conf] == m.config["confdata"]
-        assert extax == [9e9] * 6
-    homes = [s for s in mod.statements if s.op == "MoveAbsJ"]
-    assert len(homes) == 2
+        assert list(st.target.config) == list(cv.abb_confdata(m.joints, m.branch.rear, m.branch.elbow_down))
+    text = text_of(files)
+    rob = [v for t, v in declared(text).values() if t == "robtarget"]
+    assert len(rob) == 18 and all(v.endswith(",[9E9,9E9,9E9,9E9,9E9,9E9]]") for v in rob)
+    assert [m.kind for m in prog.moves].count("MoveAbsJ") == 2
 
 
 def test_round_trip_detects_a_changed_target(pick):
@@ -118,22 +119,21 @@ def test_round_trip_detects_a_changed_target(pick):
     (name, text), = files.items()
     bad = text.replace("[[80.000,160.000,20.000]", "[[80.002,160.000,20.000]", 1)
     assert bad != text
-    assert any("p0003" in p and "mm" in p for p in compare(job, {name: bad}))
+    assert [(d.code, d.motion, d.at.line) for d in compare(job, {name: bad})] == [("target", 3, 10)]
     bad = text.replace("[-1,0,-1,0]", "[-1,0,-1,1]", 1)
-    assert any("confdata" in p for p in compare(job, {name: bad}))
+    assert [(d.code, d.want, d.got) for d in compare(job, {name: bad})] == [("config", (-1, 0, -1, 0), (-1, 0, -1, 1))]
 
 
 def test_tool_and_work_object_from_the_cell(pick):
     cell, report, _, files = pick
-    mod = read_rapid(text_of(files))
-    (tname, tool), = mod.of_type("tooldata").items()
-    assert tname == "gripper" and tool[0] is True
-    assert tool[1] == [[0.0, 0.0, 110.0], [1.0, 0.0, 0.0, 0.0]]
-    assert tool[2][0] == pytest.approx(0.6) and tool[2][1] == [0.0, 0.0, 50.0]
-    (wname, wobj), = mod.of_type("wobjdata").items()
-    assert wname == "frame_table" and wobj[:3] == [False, True, ""]
-    T_R_B = report.solved.program.frame("frame_table")
-    np.testing.assert_allclose(cv.pose_from_abb(*wobj[3]), T_R_B, atol=1e-9)
+    prog = read_rapid(text_of(files))
+    (tool,) = prog.tools
+    assert tool.name == "gripper" and tool.robhold is True
+    np.testing.assert_allclose(tool.T_F_T, sp.pose(None, [0, 0, 0.110]), atol=1e-12)
+    assert tool.mass_kg == pytest.approx(0.6) and tool.cog == pytest.approx((0.0, 0.0, 0.05))
+    (wobj,) = prog.frames
+    assert wobj.name == "frame_table" and (wobj.robot_held, wobj.moving, wobj.unit) == (False, False, "")
+    np.testing.assert_allclose(wobj.T_R_B, report.solved.program.frame("frame_table"), atol=1e-9)
 
 
 def test_format_rules(pick):
@@ -151,8 +151,8 @@ def test_format_rules(pick):
 
 def test_identifiers_are_legal_and_unique(pick):
     _, _, _, files = pick
-    mod = read_rapid(text_of(files))
-    names = [mod.name, mod.proc, *mod.data]
+    text = text_of(files)
+    names = [read_rapid(text).name, "main", *declared(text)]
     for n in names:
         assert IDENT.match(n) and n.upper() not in RAPID_RESERVED, n
     assert len({n.upper() for n in names}) == len(names)
@@ -160,26 +160,26 @@ def test_identifiers_are_legal_and_unique(pick):
 
 def test_speed_and_zone_data_exist(pick):
     _, _, _, files = pick
-    mod = read_rapid(text_of(files))
-    declared = {k for k, v in mod.data.items() if v[1] in ("speeddata", "zonedata")}
+    text = text_of(files)
+    data = declared(text)
+    mine = {k for k, (t, _) in data.items() if t in ("speeddata", "zonedata")}
     predefined = {"fine", "v100", "v1000"} | {f"z{z}" for z in (0, 1, 5, 10, 15, 20, 30, 40, 50)}
-    for s in mod.statements:
-        if s.op.startswith("Move"):
-            assert s.args["speed"] in declared | predefined
-            assert s.args["zone"] in declared | predefined
+    for st in re.findall(r"Move\w+ [^;]*;", text):
+        speed, zone = re.match(r"Move\w+ (?:\w+, )+?(\w+)(?:\\T:=[0-9.]+)?, (\w+), ", st).groups()
+        assert speed in mine | predefined and zone in mine | predefined, st
     # 150 mm/s with the verified 180 deg/s reorientation is not the predefined v150 (500 deg/s)
-    assert mod.of_type("speeddata") == {"vl150": [150.0, 180.0, 5000.0, 1000.0]}
+    assert {k: v for k, (t, v) in data.items() if t == "speeddata"} == {"vl150": "[150,180,5000,1000]"}
 
 
 def test_joint_moves_carry_the_verified_duration(pick):
     _, report, _, files = pick
-    mod = read_rapid(text_of(files))
+    prog = read_rapid(text_of(files))
     moves = {m.number: m for m in report.moves}
-    joint = [s for s in mod.statements if s.op in ("MoveJ", "MoveAbsJ")]
+    joint = [s for s in prog.moves if s.kind in ("MoveJ", "MoveAbsJ")]
     jm = [m for m in report.solved.motions if isinstance(m.instruction, ir.MoveJ)]
-    assert joint[0].args["T"] is None and joint[0].args["speed"] == "v100"  # from wherever the robot stands
+    assert joint[0].duration is None and joint[0].tcp == 0.1  # v100, from wherever the robot stands
     for st, m in zip(joint[1:], jm[1:], strict=True):
-        assert st.args["T"] == pytest.approx(moves[m.number].t1 - moves[m.number].t0, abs=5e-4)
+        assert st.duration == pytest.approx(moves[m.number].t1 - moves[m.number].t0, abs=5e-4)
 
 
 def test_render_is_deterministic(pick):
@@ -198,30 +198,36 @@ def test_movec_loop_io_and_declared_zone():
     files = render(job)
     assert compare(job, files) == []
     text = text_of(files)
-    mod = read_rapid(text)
-    ops = [s.op for s in mod.statements if s.op != "COMMENT"]
-    assert ops[:3] == ["ConfJ", "ConfL", "MoveAbsJ"]
-    assert ops.count("FOR") == 1 and ops.count("ENDFOR") == 1
-    assert [s.args["count"] for s in mod.statements if s.op == "FOR"] == [3]
+    statements = [s.strip() for s in text.splitlines()[text.splitlines().index("  PROC main()") + 1:]]
+    assert statements[:3] == ["ConfJ \\On;", "ConfL \\On;", "! home"]
+    assert [s for s in statements if s.startswith(("FOR", "ENDFOR"))] == ["FOR cycle FROM 1 TO 3 DO", "ENDFOR"]
     # the verified radius for TCP, orientation and external axes alike (docs/blending.md)
     assert "LOCAL CONST zonedata zr3 := [FALSE,3,3,3,0.45,3,0.45];" in text
     assert "WaitDI di4, 1\\MaxTime:=2;" in text and "SetDO do3, 1;" in text and "WaitTime 0.250;" in text
-    circ = [s for s in mod.statements if s.op == "MoveC"]
-    assert len(circ) == 2
-    rob = mod.of_type("robtarget")
+    prog = read_rapid(text)
+    circ = [m for m in prog.moves if m.kind == "MoveC"]
+    assert len(circ) == 2 * 3  # unrolled: two arcs a cycle
     solved = [m for m in job.solved.motions if isinstance(m.instruction, ir.MoveC)]
-    for st, m in zip(circ, solved, strict=True):
-        via, end = (rob[n] for n in st.args["targets"])
-        assert [int(v) for v in via[2]] == m.via_config["confdata"]
-        assert [int(v) for v in end[2]] == m.config["confdata"]
+    for st, m in zip(circ, solved * 3, strict=True):
+        assert list(st.via.config) == list(cv.abb_confdata(m.via_joints, m.via_branch.rear, m.via_branch.elbow_down))
+        assert list(st.target.config) == list(cv.abb_confdata(m.joints, m.branch.rear, m.branch.elbow_down))
 
 
-def test_round_trip_detects_a_swapped_circle_point():
+@pytest.mark.parametrize(("old", "new", "code"), [
+    ("MoveC c0004, p0004", "MoveC p0004, c0004", "target"),
+    ("FOR cycle FROM 1 TO 3 DO", "FOR cycle FROM 1 TO 2 DO", "missing"),
+    ("FOR cycle FROM 1 TO 3 DO", "FOR cycle FROM 1 TO 4 DO", "extra"),
+    ("WaitDI di4, 1\\MaxTime:=2;", "WaitDI di4, 1\\MaxTime:=3;", "timeout"),
+    ("WaitDI di4, 1\\MaxTime:=2;", "WaitDI di4, 1;", "timeout"),
+    ("WaitDI di4, 1", "WaitDI di5, 1", "signal"),
+    ("WaitDI di4, 1", "WaitDI di4, 0", "value"),
+])
+def test_round_trip_detects_an_edit_of_the_synthetic_module(old, new, code):
     job = synthetic_job()
     files = render(job)
     (name, text), = files.items()
-    bad = text.replace("MoveC c0004, p0004", "MoveC p0004, c0004")
-    assert bad != text and compare(job, {name: bad})
+    bad = text.replace(old, new)
+    assert bad != text and code in [d.code for d in compare(job, {name: bad})]
 
 
 def test_tool_without_load_is_refused():
@@ -231,8 +237,8 @@ def test_tool_without_load_is_refused():
 
 def test_names_clash_case_insensitively_and_avoid_reserved_words():
     job = synthetic_job(name="MAIN", cycles=1)
-    mod = read_rapid(text_of(render(job)))
-    assert mod.proc == "main" and mod.name.upper() != "MAIN"
+    text = text_of(render(job))
+    assert "  PROC main()" in text.splitlines() and read_rapid(text).name.upper() != "MAIN"
     names = RapidNames()
     a, b = names.take("Tool"), names.take("TOOL")
     assert a != b and a.upper() != b.upper()
@@ -259,42 +265,11 @@ def test_independent_rapid_checker_accepts_the_module(pick, tmp_path):
         assert r.returncode == 0, r.stdout + r.stderr
 
 
-# --- the reader on files olpsim did not write ----------------------------------------
-
-@pytest.mark.parametrize("fixture", ["robodk_vscode_example_Program.mod", "ros_industrial_abb_driver_ROS_common.sys",
-                                     "ros_industrial_abb_driver_ROS_motion.mod"])
-def test_reader_fails_clearly_on_what_it_does_not_support(fixture):
-    path = FIXTURES / "rapid" / fixture
-    if not path.is_file():
-        pytest.skip(f"{path} is not available")
-    with pytest.raises(RapidReadError, match=r"^line \d+: "):
-        read_rapid(path.read_text(encoding="latin-1"))
-
-
-def test_reader_rejects_what_would_be_misread():
-    good = "MODULE M\r\n  PROC main()\r\n    WaitTime 1;\r\n  ENDPROC\r\nENDMODULE\r\n"
-    assert read_rapid(good).statements[0].args == {"seconds": 1.0}
-    for bad, line in (("MODULE M\r\n  PROC main()\r\n    IF x THEN\r\n  ENDPROC\r\nENDMODULE\r\n", 3),
-                      ("MODULE M\r\n  LOCAL PERS num x := 1;\r\nENDMODULE\r\n", 2),
-                      ("MODULE M\r\n  PROC main()\r\n    WaitTime 1;\r\n", 3)):
-        with pytest.raises(RapidReadError, match=f"^line {line}: "):
-            read_rapid(bad)
-
-
-def test_read_back_refuses_anything_but_crlf():
-    """The RAPID reader takes any line ending; the read-back check insists on CRLF throughout."""
-    from olpsim.codegen import job_from_report, post_for
-    from olpsim.codegen.readback import compare
-    from olpsim.pipeline import check
-    from olpsim.robot import robot_for
-    from olpsim.scene import examples_dir, load_cell
-
-    cell = load_cell(examples_dir() / "pick_place")
-    spec = robot_for(cell.config)
-    job = job_from_report(check(cell, spec, replay=False), cell, spec=spec)
-    (name, text), = post_for("rapid").render(job).items()
-    assert compare(job, {name: text}, "rapid") == []
+def test_read_back_refuses_anything_but_crlf(pick):
+    """The RAPID reader takes any line ending; the read-back insists on CRLF throughout."""
+    _, _, job, files = pick
+    (name, text), = files.items()
     for bad in (text.replace("\r\n", "\n"), text.replace("\r\n", "\r\r\n", 1), text[:-2],
                 text.replace("\r\n", "\r", 1)):
         problems = compare(job, {name: bad}, "rapid")
-        assert any("not a CRLF line ending" in p for p in problems), problems
+        assert "file" in [d.code for d in problems], problems

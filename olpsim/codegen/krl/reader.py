@@ -12,7 +12,7 @@ cell.toml's tool, the cell frame cell.toml ``[frames]`` numbers n), ``$VEL_AXIS[
 calls of the file's own subroutines, ``HALT``.
 
 Executed like :mod:`.rapid` (loops unrolled, calls inlined), each step with its file and line;
-anything else raises :class:`~olpsim.program.model.ProgramReadError` naming file:line.
+anything else raises :class:`~olpsim.codegen.model.ProgramReadError` naming file:line.
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import conventions as cv
-from . import rapid
-from .model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, WaitIn, Where
+from ... import conventions as cv
+from .. import model as limits
+from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
 _ID = r"[A-Za-z_][A-Za-z0-9_]*"
 _UNUM = r"(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
@@ -52,8 +52,8 @@ def _struct(text: str, where: str) -> dict[str, float]:
         if not f:
             raise ProgramReadError(f"{where}: {part.strip()[:30]!r} is not a field NAME value")
         v = float(f.group(2))
-        if abs(v) > rapid.MAX_NUMBER:
-            raise ProgramReadError(f"{where}: {f.group(2)[:30]}: a number beyond {rapid.MAX_NUMBER:g}")
+        if abs(v) > limits.MAX_NUMBER:
+            raise ProgramReadError(f"{where}: {f.group(2)[:30]}: a number beyond {limits.MAX_NUMBER:g}")
         out[f.group(1).upper()] = v
     return out
 
@@ -168,8 +168,8 @@ class _Machine:
         def num(v) -> float:
             if isinstance(v, bool) or not isinstance(v, (int, float)):
                 raise fail("arithmetic or a comparison of something that is not a number")
-            if not math.isfinite(v) or abs(v) > rapid.MAX_NUMBER:
-                raise fail(f"a value beyond {rapid.MAX_NUMBER:g}")
+            if not math.isfinite(v) or abs(v) > limits.MAX_NUMBER:
+                raise fail(f"a value beyond {limits.MAX_NUMBER:g}")
             return float(v)
 
         def or_():
@@ -254,7 +254,7 @@ class _Machine:
         self.call(name.upper(), 0)
 
     def call(self, name: str, line: int) -> None:
-        if self.depth >= rapid.MAX_CALL_DEPTH:
+        if self.depth >= limits.MAX_CALL_DEPTH:
             raise self.err(self.src_name, line, "calls nested too deep (recursion?)")
         self.depth += 1
         try:
@@ -282,7 +282,7 @@ class _Machine:
         while k < b:
             i, s = body[k]
             self.budget += 1
-            if self.budget > 10 * rapid.MAX_STEPS or len(self.steps) > rapid.MAX_STEPS:
+            if self.budget > 10 * limits.MAX_STEPS or len(self.steps) > limits.MAX_STEPS:
                 raise self.err(self.src_name, i, "the program runs too long for the reader to unroll")
             u = s.upper()
             word = u.split()[0]
@@ -311,7 +311,7 @@ class _Machine:
                 cond = s[5:].strip()
                 while self._bool(self.expr(cond, f, i), i):
                     self.budget += 1
-                    if self.budget > 10 * rapid.MAX_STEPS:
+                    if self.budget > 10 * limits.MAX_STEPS:
                         raise self.err(f, i, "the loop runs too long for the reader to unroll")
                     self.block(body, k + 1, end)
                 k = end + 1
@@ -512,4 +512,11 @@ def read_krl(src: str, dat: str | None, src_name: str = "PROG.src", dat_name: st
     m = _Machine(src, dat, src_name, dat_name)
     first = next(iter(m.routines))
     m.run(first)
-    return ProgramFile(first, "krl", src_name, tuple(m.tools.items()), tuple(m.frames.items()), tuple(m.steps))
+    return ProgramFile(first, "krl", src_name, tuple(ToolData(k, T, number=_number_of(k)) for k, T in m.tools.items()),
+                       tuple(FrameData(k, T, number=_number_of(k)) for k, T in m.frames.items()), tuple(m.steps))
+
+
+def _number_of(name: str) -> int | None:
+    """n of ``TOOL_DATA[n]`` / ``BASE_DATA[n]``, the tool and base numbers of the controller."""
+    m = re.fullmatch(r"(?:TOOL_DATA|BASE_DATA)\[(\d{1,6})\]", name, re.I)
+    return int(m.group(1)) if m else None

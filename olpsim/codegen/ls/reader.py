@@ -9,7 +9,7 @@ docs/verify_program.md §Fanuc LS lists the subset exactly: ``/PROG name`` with 
 ``P[n]{ GP1: UF : u, UT : t, [CONFIG : '...',] X … R }`` or joint values ``J1 … J6`` (the
 controller's: a coupled J3 is converted by the robot's data); ``/END``.
 
-Executed like the other readers (jumps followed, at most :data:`olpsim.program.rapid.MAX_STEPS`
+Executed like the other readers (jumps followed, at most :data:`olpsim.program.limits.MAX_STEPS`
 steps), every step with its file line. Refused naming the line: ``CNT`` (a rounding percentage the
 verification does not model), other speed units, position registers (``PR[n]``), motion options,
 ``CALL``, other groups, every other instruction.
@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import conventions as cv
-from . import rapid
-from .model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, WaitIn, Where
+from ... import conventions as cv
+from .. import model as limits
+from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
 _LINE = re.compile(r"^\s*(\d{1,6})?\s*:\s*(.*?)\s*;?\s*$")
 _FIELD = re.compile(r"\b(X|Y|Z|W|P|R|J[1-6])\s*=\s*([-+]?\d+(?:\.\d*)?)\s*(mm|deg)\b")
@@ -157,7 +157,7 @@ def read_ls(text: str, file: str = "PROG.LS") -> ProgramFile:
         i, s = body[pc]
         pc += 1
         executed += 1
-        if executed > 10 * rapid.MAX_STEPS or len(steps) > rapid.MAX_STEPS:
+        if executed > 10 * limits.MAX_STEPS or len(steps) > limits.MAX_STEPS:
             raise err(i, "the program runs too long for the reader to unroll its jumps")
         if not s or s.startswith("!") or s.startswith("//") or s.startswith("LBL["):
             continue
@@ -231,7 +231,9 @@ def read_ls(text: str, file: str = "PROG.LS") -> ProgramFile:
         if s == "PAUSE" or s.startswith("MESSAGE["):  # the operator restarts; the pendant's display
             continue
         raise err(i, f"{s[:40]!r}: outside the TP subset olpsim reads")
-    return ProgramFile(name, "ls", file, tuple((t, None) for t in tools), tuple(frames.items()), tuple(steps))
+    return ProgramFile(name, "ls", file, tuple(ToolData(t, number=int(t[2:])) for t in tools),
+                       tuple(FrameData(k, T, number=int(k[3:]) if k.startswith("UF#") else None)
+                             for k, T in frames.items()), tuple(steps))
 
 
 def positions_tool(positions: dict, ref: str) -> int:

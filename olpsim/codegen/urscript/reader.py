@@ -9,7 +9,7 @@ get_standard_digital_in(n): sync() end``; ``[local|global] name = expression`` o
 poses ``p[...]``, joint lists ``[...]``, ``pose_trans(a, b)``, ``d2r(x)``, ``+ - * /``; and
 ``while`` loops whose condition the reader can evaluate (constant bounds), unrolled.
 
-Executed like the other readers (at most :data:`olpsim.program.rapid.MAX_STEPS` steps), every step
+Executed like the other readers (at most :data:`olpsim.program.limits.MAX_STEPS` steps), every step
 with its file line. Targets are in the controller's Base frame (the robot's ``[vendor_base]``,
 docs/urscript.md §3); units metres, radians, seconds. Refused naming the line: every other function
 or statement (``if``, ``thread``, other ``def``\\ s, strings, ``t=`` > 0, ``mode=1``, a blend into or
@@ -26,9 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import conventions as cv
-from . import rapid
-from .model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, WaitIn, Where
+from ... import conventions as cv
+from .. import model as limits
+from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
 #: URScript manual, movej/movel/movec: the defaults of a and v when the program leaves them out.
 DEFAULTS = {"movej": (1.4, 1.05), "movel": (1.2, 0.25), "movec": (1.2, 0.25)}
@@ -322,7 +322,7 @@ class _Run:
     def block(self, body: list) -> None:
         for node in body:
             self.executed += 1
-            if self.executed > 10 * rapid.MAX_STEPS or len(self.steps) > rapid.MAX_STEPS:
+            if self.executed > 10 * limits.MAX_STEPS or len(self.steps) > limits.MAX_STEPS:
                 raise self.err(node[0], "the program runs too long for the reader to unroll its loops")
             try:
                 if len(node) == 3:
@@ -354,7 +354,7 @@ class _Run:
             if not isinstance(c, bool):
                 raise _Err("a while condition that is not a comparison")
             self.executed += 1
-            if self.executed > 10 * rapid.MAX_STEPS:
+            if self.executed > 10 * limits.MAX_STEPS:
                 raise _Err("the program runs too long for the reader to unroll its loops")
 
     def statement(self, i: int, s: str) -> None:
@@ -491,5 +491,6 @@ def read_urscript(text: str, file: str = "prog.script") -> ProgramFile:
             raise ProgramReadError(f"{file}:{j}: {s[:40]!r} after the program's end (only a call {name}() is read)")
     run = _Run(file)
     run.block(body)
-    return ProgramFile(name, "urscript", file, tuple(run.tools.items()), (("base", np.eye(4)),), tuple(run.steps),
+    return ProgramFile(name, "urscript", file, tuple(ToolData(k, T, number=0 if T is None else None) for k, T in run.tools.items()),
+                       (FrameData("base", np.eye(4)),), tuple(run.steps),
                        notes=tuple(run.notes))

@@ -13,7 +13,7 @@ aggregates, named data, or ``Offs()``/``RelTool()`` of them.
 
 The module is executed, not pattern-matched: loops are unrolled and calls inlined, so every
 step carries the line of the statement that made it. Anything else raises
-:class:`~olpsim.program.model.ProgramReadError` naming ``file:line`` and the construct; nothing
+:class:`~olpsim.codegen.model.ProgramReadError` naming ``file:line`` and the construct; nothing
 is guessed. FUNC, TRAP and RECORD definitions are skipped (a call of one is refused where it
 happens); a routine's ERROR/UNDO/BACKWARD handler is skipped (it runs only on an error).
 """
@@ -25,10 +25,11 @@ import re
 
 import numpy as np
 
-from .. import conventions as cv
-from .. import spatial as sp
-from .model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, WaitIn, Where
-from .rapid_syntax import Data, Opt, Reader, Routine, Tok, split_args
+from ... import conventions as cv
+from ... import spatial as sp
+from .. import model as limits
+from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
+from .syntax import Data, Opt, Reader, Routine, Tok, split_args
 
 #: The RAPID reference's predefined speeddata: v_tcp mm/s (v_ori 500 deg/s for all); vmax is 5000
 #: here as the reference's table gives it for most robots (UNVERIFIED per robot model).
@@ -38,11 +39,6 @@ PREDEFINED_SPEEDS["vmax"] = 5000
 #: Predefined zonedata: pzone_tcp (mm); fine is a stop point.
 PREDEFINED_ZONES = {"z0": 0.3, "z1": 1, "z5": 5, "z10": 10, "z15": 15, "z20": 20, "z30": 30, "z40": 40,
                     "z50": 50, "z60": 60, "z80": 80, "z100": 100, "z150": 150, "z200": 200}
-#: At most this many steps are executed (an unrolled loop that runs away is refused, not followed).
-MAX_STEPS = 50_000
-MAX_CALL_DEPTH = 32
-#: Numbers in a program are at most this large (a literal beyond it, 1E+400, is refused, not infinite).
-MAX_NUMBER = 1e12
 
 
 class _Stop(Exception):
@@ -56,12 +52,13 @@ class _Return(Exception):
 class Machine(Reader):
     """The reader plus an interpreter of the subset (see the module docstring)."""
 
-    def __init__(self, text: str, file: str):
+    def __init__(self, text: str, file: str, max_steps: int | None = None):
         super().__init__(text, file)
+        self.max_steps = limits.MAX_STEPS if max_steps is None else max_steps
         self.steps: list[Step] = []
         self.conf = {"ConfJ": True, "ConfL": True}  # the controller's default: \On
-        self.tools: dict[str, np.ndarray | None] = {}
-        self.frames: dict[str, np.ndarray | None] = {}
+        self.tools: dict[str, ToolData] = {}
+        self.frames: dict[str, FrameData] = {}
         self.depth = 0
         self.locals: list[dict[str, Data]] = []
         self.budget = 0  # statements executed
@@ -109,7 +106,8 @@ class Machine(Reader):
             r = float(PREDEFINED_ZONES[low])
             return [False, r, 1.5 * r, 1.5 * r, 0.15 * r, 1.5 * r, 0.15 * r]
         if low == "tool0":
-            return [True, [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]], [0.001, [0.0, 0.0, 0.001], [1, 0, 0, 0], 0, 0, 0]]
+            return [True, [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]],
+                    [0.001, [0.0, 0.0, 0.001], [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0]]
         if low == "wobj0":
             return [False, True, "", [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]]
         if low in ("true", "false"):
@@ -179,8 +177,8 @@ class Machine(Reader):
     def _num(self, v):
         if isinstance(v, bool) or not isinstance(v, float):
             raise self.err(self._el, "a comparison or arithmetic of something that is not a number")
-        if not math.isfinite(v) or abs(v) > MAX_NUMBER:
-            raise self.err(self._el, f"a value beyond {MAX_NUMBER:g}")
+        if not math.isfinite(v) or abs(v) > limits.MAX_NUMBER:
+            raise self.err(self._el, f"a value beyond {limits.MAX_NUMBER:g}")
         return v
 
     def _sum(self):
@@ -242,8 +240,8 @@ class Machine(Reader):
             return t.text[1:-1].replace('""', '"')
         if re.fullmatch(r"\d+(?:\.\d*)?(?:[Ee][+-]?\d+)?|\.\d+(?:[Ee][+-]?\d+)?", t.text):
             v = float(t.text)
-            if not math.isfinite(v) or abs(v) > MAX_NUMBER:
-                raise self.err(t.line, f"{t.text[:30]}: a number beyond {MAX_NUMBER:g}")
+            if not math.isfinite(v) or abs(v) > limits.MAX_NUMBER:
+                raise self.err(t.line, f"{t.text[:30]}: a number beyond {limits.MAX_NUMBER:g}")
             return v
         if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", t.text):
             raise self.err(t.line, f"{t.text!r} in an expression the reader cannot evaluate")
@@ -327,8 +325,8 @@ class Machine(Reader):
             pass
 
     def call(self, r: Routine, line: int) -> None:
-        if self.depth >= MAX_CALL_DEPTH:
-            raise self.err(line, f"calls nested deeper than {MAX_CALL_DEPTH} (recursion?)")
+        if self.depth >= limits.MAX_CALL_DEPTH:
+            raise self.err(line, f"calls nested deeper than {limits.MAX_CALL_DEPTH} (recursion?)")
         self.depth += 1
         self.locals.append({})
         try:
@@ -340,8 +338,9 @@ class Machine(Reader):
             self.depth -= 1
 
     def emit(self, step: Step) -> None:
-        if len(self.steps) >= MAX_STEPS:
-            raise self.err(step.at.line, f"more than {MAX_STEPS} steps executed: a loop the reader will not unroll")
+        if len(self.steps) >= self.max_steps:
+            raise self.err(step.at.line, f"more than {self.max_steps} steps executed: a loop the reader will not "
+                                         "unroll")
         self.steps.append(step)
 
     def exec_block(self, body: list) -> None:
@@ -350,7 +349,7 @@ class Machine(Reader):
 
     def _count(self, line: int) -> None:
         self.budget += 1
-        if self.budget > 10 * MAX_STEPS:
+        if self.budget > 10 * self.max_steps:
             raise self.err(line, "the loop runs too long for the reader to unroll")
 
     def exec(self, st: tuple) -> None:
@@ -513,6 +512,7 @@ class Machine(Reader):
 
     def move(self, at: Where, name: str, pos, opts, only) -> None:
         line = at.line
+        self._el = line  # the line numbers outside an expression are checked for (_num)
         low = name.lower()
         only("v", "t", "z", "wobj", "noeoffs")
         n = {"movec": 5, "movej": 4, "movel": 4, "moveabsj": 4}[low]
@@ -529,6 +529,7 @@ class Machine(Reader):
         if not (isinstance(sp_v, list) and len(sp_v) == 4):
             raise self.err(line, "the speed is not a speeddata [v_tcp, v_ori, v_leax, v_reax]")
         tcp, ori = self._num(sp_v[0]), self._num(sp_v[1])
+        speed_data = (self._num(sp_v[2]) / 1000.0, math.radians(self._num(sp_v[3])))
         if "v" in opts:
             o = opts["v"]
             if o.expr is None:
@@ -544,6 +545,9 @@ class Machine(Reader):
         if not (isinstance(z_v, list) and len(z_v) == 7 and isinstance(z_v[0], bool)):
             raise self.err(line, "the zone is not a zonedata [finep, pzone_tcp, ...]")
         zone = None if z_v[0] else self._num(z_v[1]) / 1000.0
+        zd = [self._num(v) for v in z_v[2:]]  # pzone_ori, pzone_eax mm; zone_ori deg; zone_leax mm; zone_reax deg
+        zone_data = () if z_v[0] else (zd[0] / 1000.0, zd[1] / 1000.0, math.radians(zd[2]), zd[3] / 1000.0,
+                                        math.radians(zd[4]))
         if "z" in opts:
             o = opts["z"]
             if o.expr is None:
@@ -552,12 +556,13 @@ class Machine(Reader):
         if tcp <= 0 or ori <= 0:
             raise self.err(line, "a speed of zero or less")
         common = dict(tool=tool_name, frame=wobj_name, tcp=tcp / 1000.0, orientation=math.radians(ori),
-                      duration=duration, zone=zone)
+                      duration=duration, zone=zone, speed_data=speed_data, zone_data=zone_data)
         if low == "moveabsj":
             jt = self.eval(points[0], line)
             if not (isinstance(jt, list) and len(jt) == 2 and isinstance(jt[0], list) and len(jt[0]) == 6):
                 raise self.err(line, "MoveAbsJ's target is not a jointtarget [[j1..j6],[extax]]")
             joints = tuple(math.radians(self._num(v)) for v in jt[0])
+            self._extax(jt[1], line)
             self.emit(Move(at, "MoveAbsJ", joints=joints, check_config=False, **common))
             return
         if "noeoffs" in opts:
@@ -573,50 +578,81 @@ class Machine(Reader):
         q = np.asarray([self._num(v) for v in rt[1]], dtype=float)
         if abs(float(np.linalg.norm(q)) - 1.0) > 1e-3:
             raise self.err(line, f"the orientation {rt[1]} is not a unit quaternion")
-        cf = [self._num(v) for v in rt[2]]
-        if any(v != int(v) for v in cf):
-            raise self.err(line, f"confdata {rt[2]} is not four integers")
         name, declared = "", None
         if len(toks) == 1 and (d := self.lookup(toks[0].text, line)) is not None:
             name, declared = d.name, Where(self.file, d.line)
+        self._extax(rt[3], declared.line if declared is not None else line)  # where the value is written
+        cf = [self._num(v) for v in rt[2]]
+        if any(v != int(v) for v in cf):
+            raise self.err(line, f"confdata {rt[2]} is not four integers")
         T = cv.pose_from_abb([self._num(v) for v in rt[0]], q / np.linalg.norm(q))
         return Pose(T, tuple(int(v) for v in cf), name, declared)
 
+    def _extax(self, v, line: int) -> None:
+        """External-axis values: 9E9 (no axis) for each, until olpsim models external axes; a value
+        is refused, never dropped."""
+        vals = v if isinstance(v, list) else [v]
+        for k, x in enumerate(vals, 1):
+            if not isinstance(x, (int, float)) or isinstance(x, bool) or abs(float(x) - 9e9) > 1.0:
+                raise self.err(line, f"external axis e{k} = {x!r}: olpsim models no external axes yet (a value other "
+                                     "than 9E9 would be ignored, so it is refused)")
+
     def _tool(self, name: str, v, line: int) -> None:
-        T = None
-        if v is not None:
-            ok = isinstance(v, list) and len(v) == 3 and isinstance(v[0], bool) and isinstance(v[1], list)
+        self._el = line
+        if v is None:
+            data = ToolData(name)
+        else:
+            ok = (isinstance(v, list) and len(v) == 3 and isinstance(v[0], bool) and isinstance(v[1], list)
+                  and isinstance(v[2], list) and len(v[2]) == 6 and isinstance(v[2][1], list) and len(v[2][1]) == 3
+                  and isinstance(v[2][2], list) and len(v[2][2]) == 4)
             if not ok:
-                raise self.err(line, f"tooldata {name} is not [robhold, tframe, tload]")
-            if not v[0]:
-                raise self.err(line, f"tooldata {name}: a stationary tool (robhold FALSE) is outside the subset")
+                raise self.err(line, f"tooldata {name} is not [robhold, tframe, [mass, cog, aom, ix, iy, iz]]")
             T = cv.pose_from_abb(v[1][0], np.asarray(v[1][1], float) / np.linalg.norm(v[1][1]))
-        self._record(self.tools, name, T, line, "tooldata")
+            load = v[2]
+            cog = tuple(self._num(c) / 1000.0 for c in load[1])
+            inertia = (*(self._num(c) for c in load[2]), *(self._num(c) for c in load[3:6]))
+            data = ToolData(name, T, self._num(load[0]), (cog[0], cog[1], cog[2]), inertia, robhold=bool(v[0]))
+        self._record(self.tools, name, data, line, "tooldata")
 
     def _frame(self, name: str, v, line: int) -> None:
-        T = None
-        if v is not None:
-            ok = isinstance(v, list) and len(v) == 5 and isinstance(v[0], bool)
+        if v is None:
+            data = FrameData(name)
+        else:
+            ok = (isinstance(v, list) and len(v) == 5 and isinstance(v[0], bool) and isinstance(v[1], bool)
+                  and isinstance(v[2], str))
             if not ok:
                 raise self.err(line, f"wobjdata {name} is not [robhold, ufprog, ufmec, uframe, oframe]")
-            if v[0] or not v[1] or v[2]:
-                raise self.err(line, f"wobjdata {name}: a robot-held, moving or coordinated work object is outside "
-                                     "the subset")
             uf, of = (cv.pose_from_abb(f[0], np.asarray(f[1], float) / np.linalg.norm(f[1])) for f in (v[3], v[4]))
-            T = uf @ of  # the world frame is the robot base (a single-robot controller's default)
-        self._record(self.frames, name, T, line, "wobjdata")
+            # the world frame is the robot base (a single-robot controller's default)
+            data = FrameData(name, uf @ of, (("uframe", uf), ("oframe", of)), robot_held=v[0], moving=not v[1],
+                             unit=v[2])
+        self._record(self.frames, name, data, line, "wobjdata")
 
-    def _record(self, table: dict, name: str, T, line: int, what: str) -> None:
-        old = table.get(name, "absent")
-        if isinstance(old, str):
-            table[name] = T
-        elif (old is None) != (T is None) or (T is not None and not np.allclose(old, T, atol=1e-9)):
+    def _record(self, table: dict, name: str, data, line: int, what: str) -> None:
+        old = table.get(name)
+        if old is None:
+            table[name] = data
+        elif _key(old) != _key(data):
             raise self.err(line, f"{what} {name} changes value while the program runs: outside the subset")
 
 
-def read_rapid(text: str, file: str = "module.mod") -> ProgramFile:
-    """The steps the module's entry routine (``main``) runs, with their lines (see the module docstring)."""
-    m = Machine(text, file)
+def _key(data: ToolData | FrameData) -> tuple:
+    """What a tool's or frame's value is, to see it change."""
+    out: list = []
+    for f in data.__dataclass_fields__:
+        v = getattr(data, f)
+        if isinstance(v, np.ndarray):
+            v = tuple(np.round(v, 9).ravel())
+        elif f == "parts":
+            v = tuple((k, tuple(np.round(T, 9).ravel())) for k, T in v)
+        out.append(v)
+    return tuple(out)
+
+
+def read_rapid(text: str, file: str = "module.mod", max_steps: int | None = None) -> ProgramFile:
+    """The steps the module's entry routine (``main``) runs, with their lines (see the module docstring);
+    ``max_steps``: at most this many (default :data:`olpsim.codegen.model.MAX_STEPS`)."""
+    m = Machine(text, file, max_steps)
     m.read_module()
     m.run()
-    return ProgramFile(m.module, "rapid", file, tuple(m.tools.items()), tuple(m.frames.items()), tuple(m.steps))
+    return ProgramFile(m.module, "rapid", file, tuple(m.tools.values()), tuple(m.frames.values()), tuple(m.steps))

@@ -3,7 +3,7 @@
 Split from the interpreter so that each stays small: :func:`tokenize` (comments to the end of the
 line, an optional ``%%%`` header), :class:`Reader` (``MODULE``, declarations in any order, routines,
 statements and their blocks) and :func:`split_args` (positional and ``\\Name[:=value]`` arguments).
-Errors are :class:`~olpsim.program.model.ProgramReadError` naming ``file:line``.
+Errors are :class:`~olpsim.codegen.model.ProgramReadError` naming ``file:line``.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from .model import ProgramReadError
+from ..model import ProgramReadError
 
 ROUTINE_ENDS = {"FUNC": "ENDFUNC", "TRAP": "ENDTRAP", "RECORD": "ENDRECORD"}
 TOKEN = re.compile(r'"(?:[^"]|"")*"|\d+(?:\.\d*)?(?:[Ee][+-]?\d+)?|\.\d+(?:[Ee][+-]?\d+)?|[A-Za-z][A-Za-z0-9_]*'

@@ -9,7 +9,7 @@ lines; then ``NOP``, ``'`` comments, ``MOVJ``/``MOVL`` with ``VJ=``/``V=``/``VR=
 ``JUMP *LABEL [IF var<op>value]``, ``MSG`` and ``PAUSE`` (no motion), ``END``.
 
 The job is executed (jumps followed, loops unrolled, at most
-:data:`olpsim.program.rapid.MAX_STEPS` steps), so every step carries its line. Refused, naming
+:data:`olpsim.program.limits.MAX_STEPS` steps), so every step carries its line. Refused, naming
 the line: MOVS (a spline the verification does not model), pulse positions without the
 axes' pulses per degree (a controller parameter; ``pulses_per_deg``), position variables
 (P000), base or station axes, CALL, SETE/SETTOOL (a tool changed while the job runs), and
@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import conventions as cv
-from . import rapid
-from .model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, WaitIn, Where
+from ... import conventions as cv
+from .. import model as limits
+from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
 _POS = re.compile(r"^(C|BC|EC|P|BP|EX)(\d{1,9})=(.*)$")
 _NUM = re.compile(r"^[-+]?(\d+(\.\d*)?|\.\d+)$")
@@ -38,8 +38,8 @@ def _num(text: str, where: str) -> float:
     if not _NUM.match(text.strip()):
         raise ProgramReadError(f"{where}: {text.strip()[:30]!r} is not a number")
     v = float(text)
-    if abs(v) > rapid.MAX_NUMBER:
-        raise ProgramReadError(f"{where}: {text.strip()[:30]!r}: a number beyond {rapid.MAX_NUMBER:g}")
+    if abs(v) > limits.MAX_NUMBER:
+        raise ProgramReadError(f"{where}: {text.strip()[:30]!r}: a number beyond {limits.MAX_NUMBER:g}")
     return v
 
 
@@ -197,7 +197,7 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
         i, s = body[pc]
         pc += 1
         executed += 1
-        if executed > 10 * rapid.MAX_STEPS or len(steps) > rapid.MAX_STEPS:
+        if executed > 10 * limits.MAX_STEPS or len(steps) > limits.MAX_STEPS:
             raise err(i, "the job runs too long for the reader to unroll its jumps")
         if s.startswith("'") or s.startswith("*"):
             continue
@@ -302,5 +302,7 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
         raise err(circle[0][0], "MOVC comes in threes (start, circle point, end)")
     if not ended:
         raise err(len(lines), "the job has no END")
-    return ProgramFile(name or file.rsplit(".", 1)[0], "inform", file, tuple((t, None) for t in tools_used),
-                       tuple((f, np.eye(4) if f == "base" else None) for f in frames_used), tuple(steps))
+    return ProgramFile(name or file.rsplit(".", 1)[0], "inform", file,
+                       tuple(ToolData(t, number=int(t[4:])) for t in tools_used),
+                       tuple(FrameData(f, np.eye(4)) if f == "base" else FrameData(f, number=int(f[3:]))
+                             for f in frames_used), tuple(steps))

@@ -1,0 +1,216 @@
+"""A controller program as read from its files: the neutral form every language's reader makes.
+
+Each post has one reader (``olpsim/codegen/<language>/reader.py``, exposed as
+:meth:`~olpsim.codegen.base.PostProcessor.read_program`); it serves both the read-back
+before ``emit`` writes a file (:mod:`olpsim.codegen.roundtrip`) and ``olpsim verify
+--program``. A reader executes what it can evaluate of a program (loops unrolled, procedure
+calls inlined, ``Offs``/``RelTool`` computed) and hands on the steps the controller would run,
+in order, each carrying the file and line it came from (:class:`Where`), with every value the
+program states about them: so the read-back sees every field a post writes. Units as
+everywhere inside olpsim: metres, radians, seconds; poses as 4x4 matrices. What each reader
+takes: docs/verify_program.md. The limits below are every reader's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["MAX_CALL_DEPTH", "MAX_NUMBER", "MAX_STEPS", "Dwell", "FrameData", "Move", "ProgramFile", "ProgramReadError",
+           "DEFAULT_READ", "ReadOptions", "SetOut", "Step", "ToolData", "WaitIn", "Where"]
+
+
+#: At most this many steps are executed (an unrolled loop that runs away is refused, not followed).
+MAX_STEPS = 50_000
+#: Calls nested deeper than this are refused (recursion).
+MAX_CALL_DEPTH = 32
+#: Numbers in a program are at most this large (a literal beyond it, 1E+400, is refused, not infinite).
+MAX_NUMBER = 1e12
+
+
+class ProgramReadError(InputError):
+    """A construct outside the subset olpsim reads (exit 2); the message names file:line and the construct."""
+
+
+@dataclass(frozen=True, order=True)
+class Where:
+    file: str
+    line: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}"
+
+
+def _ro(a) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.flags.writeable = False
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Pose:
+    """A Cartesian position as the program states it: the TCP in its frame ``T_B_T`` (m), the
+    configuration the program states (RAPID confdata ``cf1, cf4, cf6, cfx``; INFORM RCONF
+    ``l..q``; None: none stated), the program's name for it ("p10", "C00003", "" inline) and the
+    line that gives its value (``declared``)."""
+
+    T_B_T: np.ndarray
+    config: tuple[int, ...] | None = None
+    name: str = ""
+    declared: Where | None = None  # where the named position's value is written (a pendant edits that line)
+
+    def __post_init__(self):
+        T = np.asarray(self.T_B_T, dtype=float)
+        if T.shape != (4, 4) or not np.all(np.isfinite(T)):
+            raise ValueError("a pose is a finite 4x4 matrix")
+        object.__setattr__(self, "T_B_T", _ro(T))
+
+
+@dataclass(frozen=True, eq=False)
+class Move:
+    """One motion instruction. ``kind``: "MoveJ", "MoveL", "MoveC" (Cartesian ``target``, a
+    MoveC's ``via``) or "MoveAbsJ" (``joints``, robot joint values in rad). Speeds: ``tcp`` m/s,
+    ``orientation`` rad/s (None: the program does not say), ``joint_pct`` % of each axis's
+    maximum (INFORM VJ), ``joint_speed`` rad/s of the leading axis (URScript ``movej`` v=),
+    ``duration`` s (RAPID ``\\T``). ``zone``: None for a stop point
+    (``fine``, PL=0), else the corner radius in m. ``tool``/``frame``: the names of the tool
+    and the work object / user frame in :class:`ProgramFile`. ``check_config``: the controller
+    checks the stated configuration on this move (RAPID ConfJ/ConfL; INFORM always)."""
+
+    at: Where
+    kind: str
+    tool: str
+    frame: str
+    target: Pose | None = None
+    via: Pose | None = None
+    joints: tuple[float, ...] | None = None
+    tcp: float | None = None
+    orientation: float | None = None
+    joint_pct: float | None = None
+    joint_speed: float | None = None
+    duration: float | None = None
+    zone: float | None = None
+    check_config: bool = True
+    #: The rest of the controller's speed and zone records as the program states them, in olpsim
+    #: units (RAPID speeddata ``v_leax`` m/s, ``v_reax`` rad/s; zonedata ``pzone_ori``,
+    #: ``pzone_eax`` m, ``zone_ori`` rad, ``zone_leax`` m, ``zone_reax`` rad); empty: not stated.
+    speed_data: tuple[float, ...] = ()
+    zone_data: tuple[float, ...] = ()
+    #: The acceleration the program states (URScript ``a=``: m/s^2 of the TCP, rad/s^2 of a joint
+    #: move's leading axis); None: not stated.
+    acceleration: float | None = None
+
+
+@dataclass(frozen=True)
+class SetOut:
+    at: Where
+    signal: int
+    value: bool
+
+
+@dataclass(frozen=True)
+class WaitIn:
+    at: Where
+    signal: int
+    value: bool
+    timeout: float | None = None
+
+
+@dataclass(frozen=True)
+class Dwell:
+    at: Where
+    seconds: float
+
+
+Step = Move | SetOut | WaitIn | Dwell
+
+
+@dataclass(frozen=True, eq=False)
+class ToolData:
+    """A tool as the program states it: ``T_F_T`` (m; None: declared elsewhere, found by name or
+    number in the cell), its load (``mass_kg``, centre of gravity ``cog`` in m, in the flange
+    frame, and ``inertia``: the axes of moment as a quaternion w,x,y,z then ix, iy, iz in kg m^2;
+    None: not stated) and whether the robot holds it (RAPID ``robhold``; FALSE: a stationary
+    tool, which olpsim does not model). ``number``: the controller's tool number where the
+    program names the tool by it (INFORM ``TOOL``, KRL ``TOOL_DATA[n]``, Fanuc ``UTOOL_NUM``;
+    URScript's installation TCP: 0)."""
+
+    name: str
+    T_F_T: np.ndarray | None = None
+    mass_kg: float | None = None
+    cog: tuple[float, float, float] | None = None
+    inertia: tuple[float, ...] | None = None
+    robhold: bool = True
+    number: int | None = None
+
+    def __post_init__(self):
+        if self.T_F_T is not None:
+            object.__setattr__(self, "T_F_T", _ro(self.T_F_T))
+
+
+@dataclass(frozen=True, eq=False)
+class FrameData:
+    """A work object / user frame / base as the program states it: ``T_R_B`` the frame in the
+    robot base frame R (m; None: declared elsewhere, found by name or number in the cell), made of
+    its ``parts`` where the language states it in several (RAPID ``uframe`` and ``oframe``:
+    ``T_R_B = uframe @ oframe``), and what olpsim does not model: a frame the robot holds
+    (``robot_held``), one a mechanical unit moves (``moving``: RAPID ``ufprog FALSE``; ``unit``
+    names the unit, ``ufmec``). ``number``: the controller's frame number where the program names
+    the frame by it (INFORM user frame, KRL ``BASE_DATA[n]``, Fanuc ``UFRAME_NUM``)."""
+
+    name: str
+    T_R_B: np.ndarray | None = None
+    parts: tuple[tuple[str, np.ndarray], ...] = ()
+    robot_held: bool = False
+    moving: bool = False
+    unit: str = ""
+    number: int | None = None
+
+    def __post_init__(self):
+        if self.T_R_B is not None:
+            object.__setattr__(self, "T_R_B", _ro(self.T_R_B))
+        object.__setattr__(self, "parts", tuple((k, _ro(T)) for k, T in self.parts))
+
+
+@dataclass(frozen=True)
+class ReadOptions:
+    """What a reader needs from outside its files: Motoman position levels' corner distances
+    (``pl_mm``, cell.toml ``[program] pl_mm``), each axis's pulses per degree (INFORM PULSE
+    positions), and how many steps it executes at most (the read-back of a program of many cycles
+    raises it to the plan's length)."""
+
+    pl_mm: tuple[float, ...] = ()
+    pulses_per_deg: tuple[float, ...] | None = None
+    max_steps: int = MAX_STEPS
+
+
+#: The options of a reader told nothing from outside its files.
+DEFAULT_READ = ReadOptions()
+
+
+@dataclass(frozen=True, eq=False)
+class ProgramFile:
+    """A read program: its ``name`` (module / job), ``language`` ("rapid", "inform"), the
+    ``file`` name findings cite, the tools and frames its moves use, each as the program states
+    it (:class:`ToolData`, :class:`FrameData`), and its steps in execution order."""
+
+    name: str
+    language: str
+    file: str
+    tools: tuple[ToolData, ...]
+    frames: tuple[FrameData, ...]
+    steps: tuple[Step, ...]
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def moves(self) -> list[Move]:
+        return [s for s in self.steps if isinstance(s, Move)]
+
+    def tool(self, name: str) -> ToolData | None:
+        return next((t for t in self.tools if t.name == name), None)
+
+    def frame(self, name: str) -> FrameData | None:
+        return next((f for f in self.frames if f.name == name), None)

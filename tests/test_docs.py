@@ -35,6 +35,8 @@ _MD = re.compile(r"(?<![\w./:-])((?:\.\.?/)?(?:[\w-]+/)*[\w-]+\.md)\b")
 _CITE = re.compile(r"docs/([\w-]+\.md)`*((?:(?:\s*,\s*|\s+and\s+|\s+)§\s*\d+(?:\.\d+)*(?:\s*-\s*\d+(?:\.\d+)*)?)+)")
 _SECTION = re.compile(r"(\d+(?:\.\d+)*)")
 _HEADING = re.compile(r"^#{1,6}\s+(\d+(?:\.\d+)*)\.?\s", re.M)
+# a module of olpsim cited by its path: "olpsim/verify/linear_ends.py"
+_MODULE = re.compile(r"(?<![\w./-])(olpsim/(?:[\w]+/)*[\w]+\.py)\b")
 # markdown links inside docs/: [text](file.md#anchor)
 _LINK = re.compile(r"\]\(([\w./-]*\.md)(?:#([\w-]+))?\)")
 
@@ -78,6 +80,20 @@ def test_every_cited_md_file_exists(path):
     text = path.read_text(encoding="utf-8")
     missing = sorted({m.group(1) for m in _MD.finditer(text) if not _resolves(m.group(1), path)})
     assert not missing, f"{_rel(path)} cites {missing}, which the repository does not hold"
+
+
+@pytest.mark.parametrize("path", FILES, ids=_rel)
+def test_every_cited_module_exists(path):
+    text = path.read_text(encoding="utf-8")
+    missing = sorted({m.group(1) for m in _MODULE.finditer(text) if not (ROOT / m.group(1)).is_file()})
+    assert not missing, f"{_rel(path)} cites {missing}, which the repository does not hold"
+
+
+def test_module_citations_are_found_at_all():
+    """The module check is not vacuous: the docs and README cite modules by their paths."""
+    cited = {m.group(1) for p in FILES for m in _MODULE.finditer(p.read_text(encoding="utf-8"))}
+    assert {"olpsim/conventions.py", "olpsim/pipeline.py", "olpsim/verify/linear_ends.py"} <= cited
+    assert _MODULE.findall("see olpsim/codegen/rapid.py, not xolpsim/a.py") == ["olpsim/codegen/rapid.py"]
 
 
 @pytest.mark.parametrize("path", FILES, ids=_rel)

@@ -101,3 +101,17 @@ def test_runtime_dependencies_are_what_the_package_imports():
     undeclared = sorted(imports - set(module_of.values()) - {IMPORTS_OF.get(d, d.replace("-", "_")) for d in optional})
     assert not undeclared, f"imported by olpsim but not declared in [project] dependencies: {undeclared}"
     assert "python-fcl" not in deps and "fcl" not in imports  # the benchmark peer stays out
+
+
+#: How the package description spells each built-in post's language.
+_DESCRIBED = {"rapid": "RAPID", "inform": "INFORM", "krl": "KRL", "ls": "Fanuc TP", "urscript": "URScript"}
+
+
+@pytest.mark.skipif(not (ROOT / "pyproject.toml").is_file(), reason="needs the source tree")
+def test_description_names_every_language():
+    """The one-line description a package index shows names every controller language olpsim writes."""
+    meta = _toml.load(ROOT / "pyproject.toml")["project"]
+    languages = set(meta["entry-points"]["olpsim.posts"])
+    assert languages == set(_DESCRIBED), "a post without its spelling in _DESCRIBED"
+    missing = sorted(_DESCRIBED[lang] for lang in languages if _DESCRIBED[lang] not in meta["description"])
+    assert not missing, f"pyproject.toml's description does not name {missing}"

@@ -136,6 +136,24 @@ def test_verify_report_flag_writes_json_and_html(tmp_path, capsys):
     assert "report.html" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("step", ["cells/freecad_fault_wall.step", "wall_cell/cell.step"])
+def test_the_report_is_titled_with_the_cell_name(tmp_path, step):
+    """A STEP file named for its cell gives the title its stem, not its folder's name (issue 29 item 9);
+    a CELL folder's ``cell.step`` gives the folder's name."""
+    import shutil
+
+    src = tmp_path / step
+    src.parent.mkdir()
+    shutil.copy(WALL / "cell.step", src)
+    shutil.copy(WALL / "cell.toml", src.with_name("cell.toml"))
+    out = tmp_path / "rep"
+    assert main(["verify", str(src), "--no-replay", "--report", str(out)]) == 1
+    html = (out / "report.html").read_text(encoding="utf-8")
+    name = "freecad_fault_wall" if src.stem != "cell" else "wall_cell"
+    assert f"<title>olpsim report: {name} - FAIL</title>" in html
+    assert re.search(rf"<h1>{name} <span", html)
+
+
 def _run_chromium(exe, tmp_path, *args):
     profile = tmp_path / f"profile{len(list(tmp_path.glob('profile*')))}"
     cmd = [exe, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", *args]

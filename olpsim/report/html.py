@@ -24,6 +24,7 @@ import numpy as np
 
 from .. import findings as fnd
 from ..findings import Kind
+from ..scene.cell import cell_name
 from .svg import COLOURS, RED, Plot
 
 _CSS = """
@@ -169,7 +170,7 @@ def render_html(report, keyframes=None, animation=None, spec=None, title: str | 
         spec = load_robot(report.robot)
     status = "PASS" if report.ok else "FAIL"
     cls = "pass" if report.ok else "fail"
-    name = title or Path(report.cell).parent.name or report.cell
+    name = title or cell_name(report.cell)
     view_part, scripts = _view(view, report)
     h = ["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">']
     if scripts:  # the page's own inline scripts run, and nothing is fetched from anywhere

@@ -155,6 +155,12 @@ class Calibrated:
         return float(np.degrees(angle_between(self.T_R_X_cad[:3, :3], self.T_R_X[:3, :3])))
 
 
+def cell_name(step_file: str | Path) -> str:
+    """A cell's name: its folder's for a ``cell.step`` (a CELL folder), else the STEP file's stem."""
+    src = Path(step_file)
+    return (src.parent.name or src.stem) if src.stem.lower() == "cell" else src.stem
+
+
 @dataclass(frozen=True, eq=False)
 class Cell:
     source: Path  # the STEP file
@@ -182,9 +188,8 @@ class Cell:
 
     @property
     def name(self) -> str:
-        """The cell's name: its folder's for a ``cell.step`` (a CELL folder), else the STEP file's stem."""
-        src = Path(self.source)
-        return (src.parent.name or src.stem) if src.stem.lower() == "cell" else src.stem
+        """The cell's name (:func:`cell_name` of its STEP file)."""
+        return cell_name(self.source)
 
     @property
     def T_U_M(self) -> np.ndarray:

@@ -223,10 +223,6 @@ def test_bad_names_and_clashes(user_dir, capsys):
     rc, out, err = run(["robots", "import", src, "--name", "gp7_copy", "--vendor", "Yaskawa"], capsys)
     check_error(rc, out, err, ["exists", "--force"])
     assert run(["robots", "import", src, "--name", "gp7_copy", "--vendor", "Yaskawa", "--force"], capsys)[0] == 0
-    rc, out, err = run(["robots", "import", src, "--name", "gp7_f", "--vendor", "Fanuc"], capsys)
-    check_error(rc, out, err, ["Fanuc", "couples J2 and J3"])
-    rc, out, err = run(["robots", "import", src, "--name", "gp7_f", "--vendor", "Acme", "--language", "ls"], capsys)
-    check_error(rc, out, err, ["ls", "couples J2 and J3"])
     rc, out, err = run(["robots", "import", src, "--name", "gp7_f", "--vendor", "Acme"], capsys)
     check_error(rc, out, err, ["Acme", "--language"])
 

@@ -1,7 +1,7 @@
 """``olpsim robots [NAME] [--json]``: the robot library (built-in, then the user folder).
 
-``olpsim robots import URDF --name NAME [--vendor V] [--controller C] [--language L] [--force]``
-writes an OPW robot fitted to a URDF into the user folder (docs/robots_import.md).
+``olpsim robots import URDF --name NAME [--vendor V] [--controller C] [--language L] [--controller-joints]
+[--force]`` writes an OPW robot fitted to a URDF into the user folder (docs/robots_import.md).
 """
 
 from __future__ import annotations
@@ -20,12 +20,16 @@ def register(sub) -> None:
     p.add_argument("urdf", nargs="?", help="with 'import': the URDF file")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--name", dest="import_name", metavar="NAME", help="with 'import': the new robot's name")
-    p.add_argument("--vendor", help="with 'import': ABB, Yaskawa, KUKA, ... (sets the default controller and language)")
+    p.add_argument("--vendor", help="with 'import': ABB, Yaskawa, KUKA, Fanuc, ... (sets the default controller and "
+                                    "language)")
     p.add_argument("--controller", help="with 'import': the controller (and its dialect), e.g. IRC5, NX100, YRC1000")
     p.add_argument("--language", help="with 'import': rapid, inform, krl, ...")
     p.add_argument("--force", action="store_true", help="with 'import': replace a user robot of that name")
     p.add_argument("--flange", metavar="LINK",
                    help="with 'import': the flange link (default tool0, else the arm's end)")
+    p.add_argument("--controller-joints", action="store_true",
+                   help="with 'import' of a Fanuc arm: the URDF's joint values are the controller's (no J2/J3 "
+                        "coupling; default: the ROS-Industrial convention, coupled as its driver does)")
     p.add_argument("--snap", action="store_true",
                    help="with 'import': make right angles the URDF rounds (1.570796 for pi/2) exact")
     p.set_defaults(func=run)
@@ -80,10 +84,10 @@ def _import(args) -> int:
 
     if not args.urdf or not args.import_name:
         raise InputError("usage: olpsim robots import URDF --name NAME [--vendor V] [--controller C] [--language L] "
-                         "[--snap] [--force]")
+                         "[--controller-joints] [--snap] [--force]")
     r = import_robot(Path(args.urdf), args.import_name, user_robots_dir(), fk, vendor=args.vendor,
                      controller=args.controller, language=args.language, force=args.force, snap=args.snap,
-                     flange=args.flange)
+                     flange=args.flange, controller_joints=args.controller_joints)
     o = r.opw
     if args.json:
         print_json({"name": r.name, "folder": str(r.folder), "fit_error_m": r.fit_error_m,

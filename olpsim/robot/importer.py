@@ -44,7 +44,12 @@ VENDOR_DEFAULTS = {
     "ABB": ("IRC5", "IRC5", "rapid"),
     "Yaskawa": ("YRC1000", "YRC1000", "inform"),
     "KUKA": ("KR C4", "KR C4", "krl"),
+    "Fanuc": ("R-30iB", "R-30iB", "ls"),
 }
+#: The J2/J3 linkage factor a Fanuc URDF in the ROS convention gets: the ROS-Industrial Fanuc driver's
+#: ``J23_factor`` (``fanuc_driver`` ``linkage_transform``; 1 in its support packages' launch files),
+#: docs/fanuc-ls.md §2 and docs/robots_import.md.
+ROS_J23_FACTOR = 1.0
 _VENDOR_ALIASES = {"abb": "ABB", "yaskawa": "Yaskawa", "motoman": "Yaskawa", "kuka": "KUKA", "fanuc": "Fanuc"}
 _NAME = re.compile(r"[a-z][a-z0-9_]{0,63}")
 #: URDF link and joint names the written robot.toml and robot.urdf can carry as they are.
@@ -671,10 +676,13 @@ class Imported:
 
 
 def robot_toml(name: str, model: str, vendor: str, controller: str, dialect: str, language: str, source: Path,
-               chain: Chain, fit: Fit, prims: dict[str, list[dict]], ignore: list[tuple[str, str]]) -> str:
+               chain: Chain, fit: Fit, prims: dict[str, list[dict]], ignore: list[tuple[str, str]],
+               j23_factor: float = 0.0) -> str:
     p = fit.opw
     reach = abs(p.a1) + p.c2 + math.hypot(p.a2, p.c3)  # to the wrist centre, as data sheets state it
-    R_base = p.c1 if vendor == "Yaskawa" else 0.0
+    # Motoman's robot frame and Fanuc's World are at the height of axis 2, on axis 1 (docs/kinematics.md §1.1,
+    # docs/fanuc-ls.md §2)
+    R_base = p.c1 if vendor in ("Yaskawa", "Fanuc") else 0.0
     # The URDF's joint values are taken as the controller's, and a controller's base frame has its x axis
     # where the arm points at J1 = 0: {R} is base_link turned about z by the arm's angle at zero joints
     # (OPW theta1 at q = 0, -offsets[0]; 0 for every URDF of the library).
@@ -704,6 +712,9 @@ def robot_toml(name: str, model: str, vendor: str, controller: str, dialect: str
         f"xyz_mm = [0, 0, {_num(R_base * 1000)}]",
         f"rpy_deg = [0, 0, {_num(R_yaw, 12)}]",
         "",
+        *(["# the URDF's joints are kinematic (ROS convention): controller J3 = j3 - j23_factor * j2; the limits",
+            "# and home below are the controller's (docs/fanuc-ls.md §2)",
+            "[coupling]", f"j23_factor = {_num(j23_factor)}", ""] if j23_factor else []),
         "[home]",
         f"joints_deg = {_vec(np.degrees(home))}",
         "",
@@ -782,8 +793,11 @@ def _vendor(vendor: str | None) -> str:
 
 def import_robot(urdf_path: Path, name: str, dest_root: Path, opw_fk, vendor: str | None = None,
                  controller: str | None = None, language: str | None = None, force: bool = False,
-                 snap: bool = False, flange: str | None = None) -> Imported:
+                 snap: bool = False, flange: str | None = None, controller_joints: bool = False) -> Imported:
     """Fit, check and write robot ``name`` under ``dest_root``; nothing is written unless every check passes.
+
+    A Fanuc arm (``vendor`` Fanuc or ``language`` ls) gets the ROS-Industrial J2/J3 coupling
+    (:data:`ROS_J23_FACTOR`) unless ``controller_joints`` says its URDF's joints are the controller's.
 
     ``opw_fk(params, q)`` is the OPW forward kinematics (:func:`olpsim.ik.opw.fk`, a later stage,
     so the caller passes it)."""
@@ -803,18 +817,13 @@ def import_robot(urdf_path: Path, name: str, dest_root: Path, opw_fk, vendor: st
     urdf = load_urdf(urdf_path)
     chain, fit, err, dev = fit_checked(urdf, where, opw_fk, snap, flange)
     v = _vendor(vendor)
-    if v == "Fanuc":
-        raise InputError("a Fanuc arm cannot be imported: its controller couples J2 and J3 and the URDF does not say "
-                         "how (docs/robots_import.md)")
     dc, dd, dl = VENDOR_DEFAULTS.get(v, ("", "", ""))
     lang = language or dl
     if not lang:
         raise InputError(f"vendor {v!r}: give --language ({', '.join(LANGUAGES)})")
     if lang not in LANGUAGES:
         raise InputError(f"language {lang!r} is not one of {', '.join(LANGUAGES)}")
-    if lang == "ls":
-        raise InputError("language ls (Fanuc TP) cannot be imported: a Fanuc controller couples J2 and J3 and the "
-                         "URDF does not say how (docs/robots_import.md)")
+    j23 = 0.0 if controller_joints or (v != "Fanuc" and lang != "ls") else _ros_fanuc_coupling(fit.opw, where)
     ctrl = controller or dc or "unknown"
     dialect = controller or dd or ctrl
     target = dest_root / name
@@ -822,6 +831,11 @@ def import_robot(urdf_path: Path, name: str, dest_root: Path, opw_fk, vendor: st
         raise InputError(f"{target} exists: remove it or pass --force")
 
     notes: list[str] = []
+    if j23:
+        notes.append(f"J2/J3 coupled as the ROS-Industrial Fanuc driver couples them (controller J3 = j3 - "
+                     f"{_num(j23)} * j2, docs/fanuc-ls.md §2): the URDF's joints are taken as ROS's and its limits "
+                     "as the controller's; UNVERIFIED for this arm (--controller-joints if its joints are the "
+                     "controller's)")
     if dev is not None:
         notes.append(f"--snap: right angles rounded in the URDF made exact; the flange moves by at most "
                      f"{dev[0]:.2g} m and {dev[1]:.2g} rad against the URDF as written")
@@ -831,7 +845,7 @@ def import_robot(urdf_path: Path, name: str, dest_root: Path, opw_fk, vendor: st
         notes.append("never checked against each other (their fitted outlines overlap at zero joints or at home): "
                      + ", ".join(f"{a}/{b}" for a, b in ignore))
     model = str(getattr(urdf.robot, "name", "") or name)
-    text = robot_toml(name, model, v, ctrl, dialect, lang, urdf_path, chain, fit, prims, ignore)
+    text = robot_toml(name, model, v, ctrl, dialect, lang, urdf_path, chain, fit, prims, ignore, j23)
     digest = hashlib.sha256(urdf_path.read_bytes()).hexdigest()
     dest_root.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=dest_root))
@@ -849,6 +863,16 @@ def import_robot(urdf_path: Path, name: str, dest_root: Path, opw_fk, vendor: st
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return Imported(name, target, fit.opw, err[0], err[1], tuple(dict.fromkeys(notes)))
+
+
+def _ros_fanuc_coupling(p: OpwParams, where: str) -> float:
+    """The J2/J3 factor of a Fanuc URDF in the ROS-Industrial convention, whose axis 3 turns against axis 2
+    (J2 about +y, J3 about -y: the forearm's elevation is j3 - j2); an arm drawn otherwise is refused."""
+    if p.signs[1] * p.signs[2] != -1:
+        raise InputError(f"{where}: axes 2 and 3 turn the same way, not as in the ROS-Industrial Fanuc URDFs "
+                         "(J3 against J2), so the driver's J2/J3 coupling does not apply; pass --controller-joints "
+                         "if the URDF's joint values are the controller's (docs/robots_import.md)")
+    return ROS_J23_FACTOR
 
 
 def _check_generated(spec, where: str, opw_fk) -> None:

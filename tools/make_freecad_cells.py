@@ -21,6 +21,10 @@ Cells (mm; the ABB IRB 120 at the origin unless a robot_base places it; tools po
 - ``nested``: a target three sub-assemblies deep (table / jig / nest).
 - ``decorated``: occurrence and body names as Inventor (``step_1:1``, ``Solid1``), SolidWorks
   (``step_2-1``, ``step_2``) and Fusion (``step_3 v1:1``, ``Body1``) write them.
+- ``copied``: ``step_1``, ``step_3`` and a copy of ``step_3`` made with FreeCAD's copy (Edit > Copy,
+  Paste: ``copyObject`` with its dependencies). FreeCAD 0.20 labels it ``step_004`` (the next number,
+  three digits) and its body ``step_3_body001``.
+- ``copied_label``: the same, the copy labelled ``step_3001``, as a later FreeCAD labelled it (issue 29).
 """
 
 from __future__ import annotations
@@ -113,8 +117,18 @@ def decorated(doc):
             tool_model(doc, "step_3 v1:1", (300, 100, 250), "Body1")]
 
 
+def copied(doc, label: str | None = None):
+    step_3 = tool_model(doc, "step_3", (350, 100, 250))
+    copy = doc.copyObject(step_3, True)  # FreeCAD picks the copy's label ...
+    if label:
+        copy.Label = label  # ... or the one a later FreeCAD picks
+    copy.Placement = App.Placement(App.Vector(300, 150, 250), DOWN)
+    return [tool_model(doc, "step_1", (300, -100, 250)), step_3, copy]
+
+
 CELLS = {"parts_and_bodies": parts_and_bodies, "fixture": fixture, "two_fixtures": two_fixtures,
-         "nested": nested, "decorated": decorated}
+         "nested": nested, "decorated": decorated, "copied": copied,
+         "copied_label": lambda doc: copied(doc, "step_3001")}
 
 
 def main() -> int:

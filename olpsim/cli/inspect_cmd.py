@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections import Counter
 
 from ._out import num, print_json
 
@@ -42,6 +43,8 @@ def cell_to_json(cell) -> dict:
         "parts": bodies(cell.parts),
         "risk_zones": bodies(cell.risk_zones),
         "obstacles": bodies(cell.obstacles),
+        # components holding only curves or points that no rule name takes: only those were not read
+        "ignored": [{"component": i.component, "curves": i.curves, "points": i.points} for i in cell.ignored],
         "notes": list(cell.notes),
     }
     if cell.calibrated:  # cell.toml [calibration]: each measured pose beside the drawn one, in the robot base {R}
@@ -54,6 +57,14 @@ def cell_to_json(cell) -> dict:
 def _xyzq(d: dict) -> str:
     return ("xyz_mm " + " ".join(num(v, 3) for v in d["xyz_mm"]) + "  quat_wxyz "
             + " ".join(num(v, 6) for v in d["quat_wxyz"]))
+
+
+def _ignored_text(ignored, most: int = 5) -> str:
+    """The ignored components, each named once (``×6`` when it repeats), the first ``most``."""
+    seen = Counter(i.text() for i in ignored)
+    shown = [t + (f" ×{k}" if k > 1 else "") for t, k in list(seen.items())[:most]]
+    more = len(seen) - len(shown)
+    return ", ".join(shown) + (f" and {more} more (--json lists them)" if more else "")
 
 
 def _print_text(cell, j: dict) -> None:
@@ -86,8 +97,8 @@ def _print_text(cell, j: dict) -> None:
             print(f"{label:<11} {b['name']}  {b['triangles']} triangles")
     print(f"tool geometry: {cell.tool.n_triangles} triangles")
     if cell.ignored:
-        print(f"ignored: {len(cell.ignored)} component(s) holding only curves or points outside path_*/tool "
-              f"models, e.g. {cell.ignored[0]}")
+        print(f"ignored: the curves and points of {len(cell.ignored)} component(s) outside path_* and tool models "
+              f"(only those; their solids are read): {_ignored_text(cell.ignored)}")
     for n in cell.notes:
         print(f"note: {n}")
     for c in j.get("calibration", []):

@@ -7,10 +7,10 @@ import numpy as np
 from .. import spatial as sp
 from ..errors import InputError
 from .calibrated import calibrated
-from .cell import Body, Cell, CellPath, Frame, Orient, RobotBase, Step, Via
+from .cell import Body, Cell, CellPath, Frame, Ignored, Orient, RobotBase, Step, Via
 from .config import CellConfig
 from .geometry import JOIN_TOL, Mesh, chain, project, ro
-from .naming import Role, display_name, near_miss, role_of
+from .naming import Role, copy_original, display_name, freecad_copy_of, near_miss, role_of
 from .tree import Node, StepFile
 
 #: Two work points closer than this are the same point (m).
@@ -71,11 +71,12 @@ class _Collector:
     """Walks the instance tree once: the named components (each with the frame that holds it), the
     obstacles, the frames' markers, and what no rule names."""
 
-    def __init__(self):
+    def __init__(self, freecad: bool = False):
+        self.freecad = freecad  # the file is FreeCAD's: a name like step_3001 may be its copy of step_3
         self.entities: list[tuple[Role, Node, str]] = []  # (role, node, holding frame's name or "")
         self.obstacles: list[Body] = []
         self.markers: dict[int, list[Mesh]] = {}  # id(frame node) -> its marker meshes
-        self.ignored: list[str] = []
+        self.ignored: list[Ignored] = []
         self.notes: list[str] = []  # names that look like a rule name but are none (step 1: an obstacle)
 
     def _own_geometry(self, role: Role, node: Node) -> None:
@@ -101,14 +102,19 @@ class _Collector:
             self.notes.append(f"{node.path}: {name!r} is no rule name, so it is read as {what}; a rule name is "
                               f"written with an underscore, e.g. {meant!r}")
 
-    def visit(self, node: Node, parent_name: str, frame: tuple[Role, Node] | None = None) -> None:
+    def visit(self, node: Node, parent_name: str, frame: tuple[Role, Node] | None = None,
+              shown: tuple[str, ...] = ()) -> None:
+        """``shown``: the path of names above ``node`` as the CAD browser shows them."""
         check_placement(node.T_U_N, node.path)
         name = display_name(node.raw_name, node.product)
+        shown = shown + (name,) if name else shown
         if frame is not None and name and _extends(name, frame[0].name):
             self.markers.setdefault(id(frame[1]), []).extend(d.mesh for d in node.walk())  # the frame's marker
             for d in node.walk():
                 check_placement(d.T_U_N, d.path)
             return
+        if name and self.freecad:
+            freecad_copy_of(name, node.path)  # a copy of step_2A (step_2A001) is no valid name: say what it is
         role = role_of(name, node.path) if name else None
         holder = frame[0].name if frame is not None else ""
         if role is not None and role.kind == "frame":
@@ -117,7 +123,7 @@ class _Collector:
             self.entities.append((role, node, ""))
             self.markers.setdefault(id(node), []).append(node.mesh)
             for c in node.children:
-                self.visit(c, role.name, (role, node))
+                self.visit(c, role.name, (role, node), shown)
             return
         if role is not None and role.kind != "other":
             self._own_geometry(role, node)
@@ -130,11 +136,63 @@ class _Collector:
             self._near_miss(name, node)
         label = name or parent_name
         for c in node.children:
-            self.visit(c, label, frame)
+            self.visit(c, label, frame, shown)
         if not node.children and not node.mesh.is_empty:
             self.obstacles.append(Body(label or "<unnamed>", node.path, node.T_U_N, node.mesh, holder))
         elif not node.children and (node.edges or len(node.vertices)):
-            self.ignored.append(node.path)
+            self.ignored.append(Ignored("/".join(shown) or node.path, node.path, len(node.edges), len(node.vertices)))
+
+
+def _freecad_copies(by_kind: dict[str, list[tuple[Role, Node]]]) -> None:
+    """In a file FreeCAD wrote, a step (path, via) that is FreeCAD's copy of another is refused naming
+    both, as two decorations of one name (``step_3:1``, ``step_3:2``) are. FreeCAD labels a copy with the
+    original's label followed by three digits (``step_3`` -> ``step_3001``, as the copy itself or, in
+    FreeCAD 0.20, which numbers the copy of ``step_3`` ``step_004``, as its bodies: ``step_3_body001``)."""
+    for kind in ("step", "path", "via"):
+        found = by_kind[kind]
+        owner: dict[str, tuple[Role, Node]] = {}  # a name (the component's, or its geometry's) -> its component
+        for r, n in found:
+            for d in n.walk():
+                owner.setdefault((r.name if d is n else display_name(d.raw_name, d.product)).lower(), (r, n))
+        for r, n in found:
+            for d in n.walk():
+                name = r.name if d is n else display_name(d.raw_name, d.product)
+                was = copy_original(name)
+                original = owner.get(was.lower())
+                # its geometry's name counts when it extends the original's (step_3_body), not FreeCAD's
+                # own default labels of new bodies (Body, Body001), which no copy needs to explain
+                if original is not None and original[1] is not n and (d is n or _extends(was, original[0].name)):
+                    how = "" if d is n else f"its geometry {name!r} is the copy of {was!r}, "
+                    raise InputError(f"{n.path}: {r.name!r} is FreeCAD's copy of {original[0].name!r} (at "
+                                     f"{original[1].path}; {how}FreeCAD labels a copy with the original's label "
+                                     "and three digits): give the copy a name of its own, or delete it")
+
+
+def _holds_nothing(node: Node) -> bool:
+    """No solid, curve or point anywhere in the component."""
+    return all(d.mesh.is_empty and not d.edges and not len(d.vertices) for d in node.walk())
+
+
+def _reading_notes(by_kind: dict[str, list[tuple[Role, Node]]], cfg: CellConfig) -> list[str]:
+    """What the rules did with a component that the reader should hear of (docs/cad-step.md §2): a tool
+    model or robot_base without geometry (its placement is all there is), and a part_* in a cell
+    that grasps nothing (the name may be its designer's, not a workpiece's)."""
+    notes = []
+    for role, node in by_kind["step"] + by_kind["via"] + by_kind["orient"]:
+        if _holds_nothing(node):
+            notes.append(f"{node.path}: {role.name} holds no geometry (no solid, no vertex), so its flange pose is "
+                         "the component's origin and axes (its placement); draw a vertex where the tool meets the "
+                         "flange if that is elsewhere")
+    for _, node in by_kind["robot_base"]:
+        if _holds_nothing(node):
+            notes.append(f"{node.path}: robot_base holds no geometry, so the robot is mounted at the component's "
+                         "origin and axes (its placement), with no pedestal to check for collisions")
+    grasps = {op.letter for op in cfg.operations if op.kind == "grasp"}
+    if not any(set(r.ops) & grasps for r, _ in by_kind["step"] + by_kind["path"]):
+        notes += [f"{node.path}: {role.name} is read as a workpiece by the naming rule part_<name> (what grasp "
+                  "operations pick up), though no step or path of the cell grasps; rename it if it is a fixed "
+                  "component" for role, node in by_kind["part"]]
+    return notes
 
 
 def _check_ops(role: Role, node: Node, cfg: CellConfig) -> None:
@@ -235,7 +293,8 @@ def _check_step_motions(cfg: CellConfig, steps, paths) -> None:
 
 def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
     """The cell of a read STEP file; conflicting or malformed names are :class:`InputError`\\ s."""
-    col = _Collector()
+    freecad = "freecad" in sf.writer.lower()
+    col = _Collector(freecad)
     for root in sf.roots:
         col.visit(root, "")
     by_kind: dict[str, list[tuple[Role, Node]]] = {k: [] for k in
@@ -245,6 +304,8 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
     for role, node, holder in col.entities:
         by_kind[role.kind].append((role, node))
         held[id(node)] = holder
+    if freecad:
+        _freecad_copies(by_kind)
     _unique([(r.number, n, r.name) for r, n in by_kind["step"] + by_kind["path"]], "steps or paths with one number")
     _unique([((r.number, r.index), n, r.name) for r, n in by_kind["via"]], "vias with one step and place")
     for kind in ("orient", "frame", "risk", "part", "robot_base"):
@@ -294,7 +355,7 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
         _mesh_of(n).transformed(sp.inv(_flange_pose(r, n)[0])) for r, n in by_kind["orient"]]
     cell = Cell(sf.path, sf.unit, cfg, base, frames, tuple(steps), tuple(paths), bodies("part"),
                 bodies("risk"), tuple(col.obstacles), tool_models[0] if tool_models else Mesh.empty(),
-                tuple(col.ignored), tuple(col.notes), vias=vias)
+                tuple(col.ignored), tuple(col.notes + _reading_notes(by_kind, cfg)), vias=vias)
     return calibrated(cell)  # the cell as built: cell.toml [calibration]'s measured poses applied
 
 

@@ -28,6 +28,21 @@ class Body:
     frame: str = ""  # the frame_* (fixture) that holds it; "" when none does
 
 
+@dataclass(frozen=True)
+class Ignored:
+    """A component holding only curves or points that no rule name takes (not inside a ``path_*`` or a
+    tool model): its curves and points are not read; the solids beside them are."""
+
+    component: str  # its path as the CAD browser shows it (names OCCT invents left out)
+    instance_path: str  # the full instance path as read (Node.path)
+    curves: int
+    points: int
+
+    def text(self) -> str:
+        what = [f"{n} {w}{'s' if n != 1 else ''}" for n, w in ((self.curves, "curve"), (self.points, "point")) if n]
+        return f"{self.component} ({' and '.join(what)})"
+
+
 @dataclass(frozen=True, eq=False)
 class Step:
     """Target ``number`` (tool model ``step_<number><ops>``)."""
@@ -174,7 +189,7 @@ class Cell:
     risk_zones: tuple[Body, ...]
     obstacles: tuple[Body, ...]
     tool: Mesh  # tool geometry in {F}: the first tool model's solids (lowest step, else first orient_*)
-    ignored: tuple[str, ...] = ()  # instance paths of curve/point-only components no rule names
+    ignored: tuple[Ignored, ...] = ()  # curve/point-only components no rule name takes
     # what the reader should know of the names: a name like a rule name that is none ("step 1" is an
     # obstacle, not step_1); inspect prints them, and the report holds them among its notes
     notes: tuple[str, ...] = ()

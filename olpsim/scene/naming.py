@@ -102,6 +102,28 @@ def role_of(name: str, where: str) -> Role:
     return Role("other", name, key=low)
 
 
+#: FreeCAD labels a copy with the original's label followed by three digits (``step_3`` -> ``step_3001``,
+#: ``step_2A`` -> ``step_2A001``); in a file FreeCAD wrote, such a name is the copy (docs/cad-step.md §2).
+_FREECAD_OPS_COPY = re.compile(r"((?:step|path)_[0-9]+[A-Za-z]+)([0-9]{3})", re.I)
+
+
+def freecad_copy_of(name: str, where: str) -> None:
+    """In a file FreeCAD wrote: a name that is FreeCAD's copy of a step or path with operations
+    (``step_2A001``, no valid rule name) is an InputError saying so (the copies of ``step_3`` are
+    :func:`copy_original`'s)."""
+    m = _FREECAD_OPS_COPY.fullmatch(name)
+    if m:
+        raise InputError(f"{where}: {name!r} is FreeCAD's name for a copy of {m.group(1)!r} (FreeCAD labels a copy "
+                         "with the original's label and three digits): give the copy a name of its own, e.g. "
+                         f"{m.group(1)[:5]}<another number>")
+
+
+def copy_original(name: str) -> str:
+    """The name a FreeCAD copy's name extends (``step_3001`` -> ``step_3``), or "" when it ends in no three
+    digits."""
+    return name[:-3] if len(name) > 3 and name[-3:].isdigit() else ""
+
+
 _NEAR_NUMBERED = re.compile(r"(step|path)[\s.\-]*([0-9]+)([A-Za-z]*)", re.I)
 _NEAR_SUFFIXED = re.compile(r"(orient|frame|risk)[\s.\-]+([A-Za-z0-9].*)", re.I)
 _NEAR_BASE = re.compile(r"robot[\s.\-]*base", re.I)

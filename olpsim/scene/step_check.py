@@ -170,6 +170,39 @@ def _args(body: str) -> list[str] | None:
     return out
 
 
+_HEADER = re.compile(rb"HEADER\s*;(.*?)ENDSEC\s*;", re.S)
+_PLACEHOLDER = re.compile(r"'(\d+)'")
+
+
+def header_writer(path) -> str:
+    """The system that wrote a STEP file, as its header says: ``FILE_NAME``'s originating system (its
+    sixth field, ISO 10303-21 §8.2.2), else ``FILE_DESCRIPTION``'s description; "" when neither says.
+    FreeCAD writes ``'FreeCAD'`` there (and ``'FreeCAD Model'`` as the description)."""
+    with open(path, "rb") as f:
+        m = _HEADER.search(f.read(1 << 16))
+    if m is None:
+        return ""
+    strings: list[str] = []
+
+    def keep(s: re.Match) -> str:
+        strings.append(decode(s.group()[1:-1]))
+        return f"'{len(strings) - 1}'"
+
+    bare = _STRING.sub(keep, m.group(1).decode("latin-1"))
+    fields: dict[str, list[str]] = {}
+    for stmt in bare.split(";"):
+        args = _args(" ".join(stmt.split()))
+        if args is not None:
+            fields.setdefault(stmt.split("(", 1)[0].strip().upper(), args)
+
+    def text(arg: str) -> str:
+        # a placeholder is one of ours unless a quote the lexer left open made it up: never an IndexError
+        return " ".join(strings[int(k)] for k in _PLACEHOLDER.findall(arg) if int(k) < len(strings)).strip()
+
+    name, desc = fields.get("FILE_NAME", []), fields.get("FILE_DESCRIPTION", [])
+    return (text(name[5]) if len(name) > 5 else "") or (text(desc[0]) if desc else "")
+
+
 def _type(body: str) -> str:
     """The entity type of a simple instance; for a complex one, ``( A() B() )``, its types joined by "+"."""
     if body.startswith("("):

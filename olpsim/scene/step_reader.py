@@ -2,7 +2,8 @@
 
 Lengths are converted once, here, to metres (the document's length unit is set
 to 1 m before the transfer, so OCCT scales INCH, MILLIMETRE and METRE files
-alike); the unit the file declares is reported. Placements are composed from
+alike); the unit the file declares is reported, in one spelling (``inch``, ``mm``, ``m``), and so is the
+system that wrote the file (its header's originating system). Placements are composed from
 the root. Instance names are kept raw (cleaning is :mod:`.naming`'s job) and
 every node keeps its full instance path for messages, because leaf names repeat.
 """
@@ -17,8 +18,8 @@ from ..errors import InputError
 from . import _occ as o
 from .geometry import Mesh, ro
 from .occ_geometry import classify_edge, free_edges, free_vertices, has_solid, tessellate, trsf_matrix
-from .step_check import check_step_text
-from .tree import Node, StepFile
+from .step_check import check_step_text, header_writer
+from .tree import Node, StepFile, canonical_unit
 
 #: Mesh defaults (m, rad) when the caller gives none.
 MESH_DEVIATION = 0.5e-3
@@ -120,7 +121,7 @@ def read_step(path, deviation: float = MESH_DEVIATION, angle: float = MESH_ANGLE
     b = _Builder(deviation, angle, chord_tol)
     roots = tuple(b.node(free.Value(i), o.TopLoc_Location(), (o.label_name(free.Value(i)),))
                   for i in range(1, free.Length() + 1))
-    sf = StepFile(path, unit, roots)
+    sf = StepFile(path, canonical_unit(unit), roots, header_writer(path))
     if not any(n.mesh.n_triangles or n.edges or len(n.vertices) for n in sf.walk()):
         raise InputError(f"{path}: the STEP file holds no shapes (an empty assembly?)")
     return sf

@@ -42,11 +42,36 @@ class Node:
             yield from c.walk()
 
 
+#: A length unit as OCCT reports a file's (``INCH``, ``millimetre``, ``METRE``, ``metre`` ...) -> its one
+#: spelling in olpsim (docs/cad-step.md §3).
+_UNITS = {
+    "mm": ("mm", "millimetre", "millimeter", "milli metre"),
+    "cm": ("cm", "centimetre", "centimeter", "centi metre"),
+    "m": ("m", "metre", "meter"),
+    "km": ("km", "kilometre", "kilometer", "kilo metre"),
+    "um": ("um", "micrometre", "micrometer", "micro metre", "micron"),
+    "inch": ("inch", "in", "inches"),
+    "ft": ("ft", "foot", "feet"),
+    "mile": ("mile", "miles"),
+}
+_UNIT_OF = {alias: unit for unit, aliases in _UNITS.items() for alias in aliases}
+
+
+def canonical_unit(declared: str) -> str:
+    """The one spelling of a declared length unit: ``mm``, ``cm``, ``m``, ``km``, ``um``, ``inch``, ``ft``,
+    ``mile``; another name in lower case (``unknown`` when the file declares none)."""
+    low = " ".join((declared or "").replace(".", " ").split()).lower()
+    return _UNIT_OF.get(low, low or "unknown")
+
+
 @dataclass(frozen=True, eq=False)
 class StepFile:
     path: Path
-    unit: str  # the declared length unit, as the file spells it (e.g. "INCH", "millimetre")
+    unit: str  # the declared length unit, in its one spelling (:func:`canonical_unit`: "inch", "mm", "m")
     roots: tuple[Node, ...]
+    #: the system that wrote the file, as its header names it (FILE_NAME's originating system, else its
+    #: FILE_DESCRIPTION): "FreeCAD", "Open CASCADE 8.0", "" when the header says nothing
+    writer: str = ""
 
     def walk(self):
         for r in self.roots:

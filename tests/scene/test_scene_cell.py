@@ -148,7 +148,7 @@ def test_metre_file_gives_the_same_cell(tmp_path):
 
     mm = load_cell(write(tmp_path, build, "mm.step", unit="MM"))
     m = load_cell(write(tmp_path, build, "m.step", unit="M"))
-    assert m.unit.upper().startswith("MET") and mm.unit.lower().startswith("milli")
+    assert m.unit == "m" and mm.unit == "mm"  # one spelling (docs/cad-step.md §3)
     np.testing.assert_allclose(m.steps[0].T_U_F, mm.steps[0].T_U_F, atol=1e-9)
     np.testing.assert_allclose(m.obstacles[0].mesh.bounds(), mm.obstacles[0].mesh.bounds(), atol=1e-9)
 

@@ -125,9 +125,9 @@ def test_inspect_default_json(capsys):
     assert "bundled example" in out.err and "pick_place" in out.err
     j = json.loads(out.out)
     assert list(j) == ["unit", "robot_base", "frames", "steps", "vias", "paths", "parts", "risk_zones", "obstacles",
-                       "notes"]
-    assert j["notes"] == []  # no name that looks like a rule name but is none
-    assert j["unit"] == "millimetre"
+                       "ignored", "notes"]
+    assert j["notes"] == [] and j["ignored"] == []  # no name that looks like a rule name but is none
+    assert j["unit"] == "mm"
     assert j["robot_base"] == {"xyz_mm": [0.0, 0.0, 0.0], "quat_wxyz": [1.0, 0.0, 0.0, 0.0]}
     s1 = j["steps"][0]
     assert list(s1) == ["name", "number", "ops", "frame", "xyz_mm", "quat_wxyz"]  # frame: the one holding it ("": none)

@@ -53,7 +53,7 @@ def _bounds(sf) -> np.ndarray:
 
 
 def test_inch_file_unit_and_bolt_axis(pe203):
-    assert pe203.unit == "INCH"
+    assert pe203.unit == "inch"
     lines = [(n.path, e) for n in pe203.walk() for e in n.edges if e.kind == "line"]
     want_a, want_b = np.array([381.0, 330.2, 0.0]), np.array([381.0, -685.8, 0.0])
     hits = [p for p, e in lines if np.allclose(e.start * 1000, want_a, atol=1e-6)
@@ -82,13 +82,16 @@ def test_inch_obstacles_named_by_their_parts():
     names = Counter(o.name for o in cell.obstacles)
     assert names["BOLT"] == 6 and names["NUT"] == 8 and names["PLATE"] == 1
     assert not cell.steps and not cell.paths and cell.robot_base is None
-    assert len(cell.ignored) == 18 and all(p.endswith("]") for p in cell.ignored)  # the datum axes
+    assert len(cell.ignored) == 18 and all(i.instance_path.endswith("]") for i in cell.ignored)  # the datum axes
+    # named as the CAD browser shows them: the part holding the curves, not OCCT's invented label
+    assert cell.ignored[0].component == "AS1_PE_ASM/PLATE" and cell.ignored[0].curves == 7
+    assert not any("=>[" in i.component for i in cell.ignored) and all(i.points == 0 for i in cell.ignored)
     paths = [o.instance_path for o in cell.obstacles]
     assert len(set(paths)) == len(paths) or all("=>[" in p for p in paths)
 
 
 def test_repeated_leaf_names_keep_full_paths(oc214):
-    assert oc214.unit == "millimetre"
+    assert oc214.unit == "mm"
     leaves = oc214.leaves()
     assert len(leaves) == 18
     bolts = [n for n in leaves if n.raw_name == "bolt_1"]
@@ -101,7 +104,7 @@ def test_repeated_leaf_names_keep_full_paths(oc214):
 
 
 def test_metre_file_with_three_roots(roots3):
-    assert roots3.unit == "METRE"
+    assert roots3.unit == "m"
     assert [r.raw_name for r in roots3.roots] == ["Part 3", "Part 2", "Part 1"]
     assert all(not r.children and r.mesh.n_triangles > 0 for r in roots3.roots)
     raw = _raw_point_range(FIXTURES / "stp_multiple_shp_at_root.stp", 1.0)

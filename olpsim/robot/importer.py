@@ -776,7 +776,8 @@ def readme(name: str, source: Path, digest: str, chain: Chain, imp_err: tuple[fl
         "- The joint directions and zeros are the URDF's: a controller that counts an axis the other way, or from "
         "another zero, reads every joint value olpsim writes (home, joint targets) differently. Jog each axis "
         "and compare with the pendant before running a program.",
-        "- The vendor base frame is `base_link` (Yaskawa: at the L-axis height, as on the library's Motomans), "
+        "- The vendor base frame is `base_link` (Yaskawa: at the L-axis height, as on the library's Motomans; "
+        "Fanuc: World at the J2 height), "
         "turned about z so that its x axis is where the arm points at zero joints; "
         "the home position is zero joints with axis 5 turned off the wrist singularity.",
         "- Collision primitives are fitted (below) and masses are 1 kg per link; neither is the vendor's.",

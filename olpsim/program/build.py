@@ -53,8 +53,13 @@ class Built:
         return dict(self.lines).get(n)
 
 
-def _differs(A: np.ndarray, B: np.ndarray) -> bool:
-    return bool(np.linalg.norm(A[:3, 3] - B[:3, 3]) > NOTE_MM or sp.angle_between(A[:3, :3], B[:3, :3]) > NOTE_RAD)
+#: A linear move this close to the pose it starts from (m, rad: the programs' own resolution) moves nothing.
+STILL_MM = 1e-6
+STILL_RAD = np.radians(1e-3)
+
+
+def _differs(A: np.ndarray, B: np.ndarray, mm: float = NOTE_MM, rad: float = NOTE_RAD) -> bool:
+    return bool(np.linalg.norm(A[:3, 3] - B[:3, 3]) > mm or sp.angle_between(A[:3, :3], B[:3, :3]) > rad)
 
 
 def _first_use(prog: ProgramFile, attr: str, name: str) -> Where | None:
@@ -208,7 +213,15 @@ def build(prog: ProgramFile, cell: Cell, spec: RobotSpec) -> Built:
     def target(p: Pose, frame: str) -> ir.Target:
         return ir.Target(frame, p.T_B_T)
 
+    last: tuple[str, np.ndarray] | None = None  # the frame and TCP pose the last Cartesian move went to
     for s in steps:
+        if isinstance(s, Move) and s.kind == "MoveL" and s.target is not None and last is not None \
+                and last[0] == s.frame and not _differs(last[1], np.asarray(s.target.T_B_T), STILL_MM, STILL_RAD):
+            # a linear move to where the robot already stands (INFORM's circle start after the move to it):
+            # no motion, and no time for rounding noise in its joints to be timed against
+            continue
+        if isinstance(s, Move):
+            last = (s.frame, np.asarray(s.target.T_B_T)) if s.target is not None else None
         n = len(out) + 1
         lines.append((n, s.at))
         if isinstance(s, SetOut):
@@ -251,10 +264,12 @@ def build(prog: ProgramFile, cell: Cell, spec: RobotSpec) -> Built:
     if not any(isinstance(i, ir.MOTIONS) for i in out):
         raise ProgramReadError(f"{prog.file}: the program commands no motion: there is nothing to verify")
     first = prog.moves[0]
-    if first.kind != "MoveAbsJ":  # where the robot stands before the program starts is not in the program
-        notes.append(f"{first.at}: the program starts with a {first.kind}: the robot is taken to stand at its "
-                     "target when the program starts" + (", reached on a straight line from cell.toml's home"
-                                                          if first.kind != "MoveJ" else ""))
+    if first.kind == "MoveJ":  # where the robot stands before the program starts is not in the program
+        notes.append(f"{first.at}: the program starts with a MoveJ: the robot is taken to stand at its target "
+                     "when the program starts")
+    elif first.kind != "MoveAbsJ":
+        notes.append(f"{first.at}: the program starts with a {first.kind}: the robot is taken to start at "
+                     "cell.toml's home and to reach its target on that path, timed from there")
     home = tuple(float(v) for v in spec.from_controller(np.radians(np.asarray(cfg.motion.home_deg, float))))
     program = ir.Program(prog.name, spec.name, ir.ro(tool), tuple((k, ir.ro(v)) for k, v in frames.items()),
                          tuple(out), home, notes=tuple(notes))

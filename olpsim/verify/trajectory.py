@@ -248,6 +248,10 @@ def time_program(solved, spec, *, lever: np.ndarray, max_step: float,
         if m is None or m.joints is None:
             break  # unsolved: the trajectory ends here (the finding is already in the solved program)
         q1 = np.asarray(m.joints, dtype=float)
+        if q_now is None and not isinstance(ins, ir.MoveJ) and m.path_joints is not None:
+            # a read program that starts with a linear or circular move: timed from where the IK stage
+            # started it, cell.toml's home (the report says so), not taken to be there already
+            q_now = np.asarray(m.path_joints[0], dtype=float)
         if q_now is None:  # the first motion (home): the robot is there at t = 0
             q_now = q1
             moves.append(MoveTiming(number, m.name, type(ins).__name__, ins.source, 0.0, 0.0))

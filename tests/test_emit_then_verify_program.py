@@ -7,10 +7,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from _roundtrip import emitted
 
 from olpsim import pipeline
-
-from _roundtrip import emitted
 
 EXAMPLES = ["pick_place", "blend_corner", "fixture_calib", "obstacle_path", "hp6_pick", "kuka_pick", "lrmate_cell",
             "ur5e_cell"]

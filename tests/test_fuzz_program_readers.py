@@ -11,12 +11,12 @@ from _mutate import lines_mutated
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from olpsim.program import ProgramReadError
 from olpsim.codegen.inform.reader import read_inform
 from olpsim.codegen.krl.reader import read_krl
 from olpsim.codegen.ls.reader import read_ls
 from olpsim.codegen.rapid.reader import read_rapid
 from olpsim.codegen.urscript.reader import read_urscript
+from olpsim.program import ProgramReadError
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"

@@ -12,11 +12,11 @@ import pytest
 from olpsim import conventions as cv
 from olpsim import pipeline
 from olpsim.cli import main
+from olpsim.codegen.model import WaitIn
 from olpsim.codegen.urscript.read import read_urscript as post_reader
+from olpsim.codegen.urscript.reader import read_urscript
 from olpsim.program import ProgramReadError, language_of, read_program
 from olpsim.program.build import build
-from olpsim.codegen.model import WaitIn
-from olpsim.codegen.urscript.reader import read_urscript
 from olpsim.robot import robot_for
 
 ROOT = Path(__file__).resolve().parents[1]

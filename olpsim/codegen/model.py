@@ -145,6 +145,7 @@ class ToolData:
     inertia: tuple[float, ...] | None = None
     robhold: bool = True
     number: int | None = None
+    declared: Where | None = None  # where the program writes its value (a pendant edits that line)
 
     def __post_init__(self):
         if self.T_F_T is not None:
@@ -168,6 +169,7 @@ class FrameData:
     moving: bool = False
     unit: str = ""
     number: int | None = None
+    declared: Where | None = None  # where the program writes its value
 
     def __post_init__(self):
         if self.T_R_B is not None:

@@ -343,7 +343,7 @@ class _Walk:
             got = self.prog.tool(name)
             if got is None or name != want.name:
                 continue  # the move's "tool" difference says so
-            self._tool(want, got, at)
+            self._tool(want, got, got.declared or at)
 
     def _tool(self, want: ToolData, got: ToolData, at: Where) -> None:
         if want.T_F_T is not None or got.T_F_T is not None:
@@ -365,6 +365,7 @@ class _Walk:
             if ir_name is None:
                 continue  # the move's "frame" difference says so
             want, got = self.frames[ir_name], self.prog.frame(name) or FrameData(name)
+            at = got.declared or at
             if want.T_R_B is not None or got.T_R_B is not None:
                 if want.T_R_B is None or got.T_R_B is None:
                     self.diff("frame.T_R_B", None, at, _opt_pose(want.T_R_B), _opt_pose(got.T_R_B))

@@ -611,7 +611,8 @@ class Machine(Reader):
             load = v[2]
             cog = tuple(self._num(c) / 1000.0 for c in load[1])
             inertia = (*(self._num(c) for c in load[2]), *(self._num(c) for c in load[3:6]))
-            data = ToolData(name, T, self._num(load[0]), (cog[0], cog[1], cog[2]), inertia, robhold=bool(v[0]))
+            data = ToolData(name, T, self._num(load[0]), (cog[0], cog[1], cog[2]), inertia, robhold=bool(v[0]),
+                            declared=self._declared(name, line))
         self._record(self.tools, name, data, line, "tooldata")
 
     def _frame(self, name: str, v, line: int) -> None:
@@ -625,8 +626,12 @@ class Machine(Reader):
             uf, of = (cv.pose_from_abb(f[0], np.asarray(f[1], float) / np.linalg.norm(f[1])) for f in (v[3], v[4]))
             # the world frame is the robot base (a single-robot controller's default)
             data = FrameData(name, uf @ of, (("uframe", uf), ("oframe", of)), robot_held=v[0], moving=not v[1],
-                             unit=v[2])
+                             unit=v[2], declared=self._declared(name, line))
         self._record(self.frames, name, data, line, "wobjdata")
+
+    def _declared(self, name: str, line: int) -> Where | None:
+        d = self.lookup(name, line)
+        return Where(self.file, d.line) if d is not None else None
 
     def _record(self, table: dict, name: str, data, line: int, what: str) -> None:
         old = table.get(name)
@@ -640,6 +645,8 @@ def _key(data: ToolData | FrameData) -> tuple:
     """What a tool's or frame's value is, to see it change."""
     out: list = []
     for f in data.__dataclass_fields__:
+        if f == "declared":
+            continue
         v = getattr(data, f)
         if isinstance(v, np.ndarray):
             v = tuple(np.round(v, 9).ravel())

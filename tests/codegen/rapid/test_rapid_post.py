@@ -273,3 +273,11 @@ def test_read_back_refuses_anything_but_crlf(pick):
                 text.replace("\r\n", "\r", 1)):
         problems = compare(job, {name: bad}, "rapid")
         assert "file" in [d.code for d in problems], problems
+
+
+def test_a_tool_or_work_object_difference_names_its_declaration(pick):
+    _, _, job, files = pick
+    (name, text), = files.items()
+    bad = text.replace("[0.6,[0,0,50]", "[0.7,[0,0,50]").replace("[[0,0,0],[1,0,0,0]]];", "[[5,0,0],[1,0,0,0]]];")
+    found = {d.code: d for d in compare(job, {name: bad})}
+    assert found["tool.mass_kg"].at.line == 6 and found["frame.oframe"].at.line == 7

@@ -13,19 +13,28 @@ import argparse
 import importlib
 import sys
 
-from ..errors import OlpsimError
 from ..interrupt import Terminated, received
 
 #: Command modules, in the order ``olpsim --help`` lists them.
-COMMANDS = ["robots", "fk", "inspect", "plan", "ik", "verify", "emit", "preview", "regress", "calibrate", "repair"]
+COMMANDS = ["robots", "fk", "inspect", "plan", "ik", "verify", "emit", "preview", "regress", "calibrate", "repair",
+            "serve", "freecad"]
 
 EXIT_INTERNAL = 3
+
+
+class UsageExit(SystemExit):
+    """A usage error (exit 2), with argparse's message for ``--json``."""
+
+    def __init__(self, message: str):
+        super().__init__(2)
+        self.message = message
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # usage errors: exit 2 with one line, as argparse does
         self.print_usage(sys.stderr)
-        self.exit(2, f"olpsim: error: {message}\n")
+        sys.stderr.write(f"olpsim: error: {message}\n")
+        raise UsageExit(message)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -37,11 +46,6 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.{name}_cmd").register(sub)
     return p
-
-
-def _one_line(msg: str) -> str:
-    parts = msg.splitlines()
-    return msg if len(parts) <= 1 else " | ".join(p.strip() for p in parts if p.strip())
 
 
 _BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
@@ -117,21 +121,34 @@ def _leave(status: int) -> None:
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
 
 
-def _interrupted(e: BaseException | None) -> int:
+def _interrupted(e: BaseException | None, args=None) -> int:
     import signal
 
     from .. import interrupt
+    from .failure import failure
 
     interrupt.handled()
     status = interrupt.exit_status(e)
     what = "interrupted" if status == 128 + signal.SIGINT else f"terminated ({signal.Signals(status - 128).name})"
     print(f"olpsim: {what}", file=sys.stderr)
+    if getattr(args, "json", False):
+        _print_failure(failure(what, "interrupted", status))
     return status
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command's exit status; with ``--json`` a run that fails prints its :class:`~.failure.Failure`
+    as a JSON object on stdout too (``{"ok": false, "error": {...}}``, docs/serve.md)."""
+    from .failure import failure
+
+    argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except UsageExit as e:
+        if "--json" in argv:
+            _print_failure(failure(e.message, "usage"))
+        raise
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
@@ -143,19 +160,31 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except Exception as e:
         if received() is not None:  # an error that the interruption caused (a half-imported library, say)
-            return _interrupted(None)
-        if isinstance(e, OlpsimError):  # one line, whatever the message holds (a key or name with a newline)
-            print(f"olpsim: error: {_one_line(str(e))}", file=sys.stderr)
-            return e.exit_status
+            return _interrupted(None, args)
         if isinstance(e, BrokenPipeError):
             return 0
-        if isinstance(e, OSError) and e.filename is not None:
-            # the system refused a file that no check named first (a full disk, a permission): bad input
-            print(f"olpsim: error: {_one_line(str(e.filename))}: {e.strerror or e}", file=sys.stderr)
-            return 2
-        return _internal(e)  # a bug: one line, no traceback unless asked for
+        # olpsim's own errors and a file the system refused (a full disk, a permission) are bad input;
+        # anything else a bug: one line, no traceback unless asked for
+        f = failure(e)
+        if f.code == "internal":
+            _internal(e)
+        else:
+            print(f"olpsim: error: {f.message}", file=sys.stderr)
+        if getattr(args, "json", False):
+            _print_failure(f)
+        return f.status
     except (KeyboardInterrupt, Terminated) as e:  # nothing is left written (olpsim.interrupt, console)
-        return _interrupted(e)
+        return _interrupted(e, args)
+
+
+def _print_failure(f) -> None:
+    from ._out import print_json
+
+    try:
+        print_json(f.to_json())
+        sys.stdout.flush()
+    except (BrokenPipeError, ValueError):  # nobody reads, or stdout is closed: the exit status still says it
+        pass
 
 
 def check_environment() -> None:
@@ -203,8 +232,9 @@ def _internal(e: BaseException) -> int:
 
     if os.environ.get("OLPSIM_DEBUG"):
         traceback.print_exception(e)
-    print(f"olpsim: internal error: {type(e).__name__}: {_one_line(str(e))} (set OLPSIM_DEBUG=1 for the traceback)",
-          file=sys.stderr)
+    from .failure import failure
+
+    print(f"olpsim: internal error: {failure(e).message}", file=sys.stderr)
     return EXIT_INTERNAL
 
 

@@ -18,7 +18,8 @@ PACKAGE = ROOT / "olpsim"
 
 #: The layers, in data-flow order: a module may import its own layer and those before it.
 LAYERS = [
-    {"errors", "spatial", "conventions", "files", "findings", "version", "_toml", "environ", "interrupt"},  # ground
+    {"errors", "spatial", "conventions", "files", "findings", "version", "_toml", "environ", "interrupt",
+     "freecad_addon"},  # ground; freecad_addon: the FreeCAD add-on's source, which imports no olpsim module
     {"robot"},
     {"scene"},
     {"plan"},

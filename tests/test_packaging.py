@@ -73,7 +73,10 @@ def _package_imports() -> tuple[set[str], set[str]]:
     """Top-level modules olpsim imports from outside the standard library (anywhere, also inside
     functions), and every string constant in its code (distribution names used through metadata)."""
     mods, strings = set(), set()
+    addon = ROOT / "olpsim" / "freecad_addon"  # runs in FreeCAD's Python: FreeCAD's modules, never olpsim's stack
     for p in (ROOT / "olpsim").rglob("*.py"):
+        if addon in p.parents:
+            continue
         for n in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
             if isinstance(n, ast.Import):
                 mods |= {a.name.split(".")[0] for a in n.names}

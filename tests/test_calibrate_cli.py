@@ -5,6 +5,7 @@ wobj), $BASE (KRL) and UFRAME comment (Fanuc LS) must be the measured pose."""
 from __future__ import annotations
 
 import json
+import math
 import re
 import shutil
 from pathlib import Path
@@ -205,8 +206,10 @@ def test_the_bundled_example_loop(tmp_path, capsys):
     j = _calibrate(["frame", str(d), "--points", str(d / "points.csv"), "--frame", "frame_fixture", "--write",
                     "--json"], capsys)
     assert list(j) == ["frame", "xyz_mm", "quat_wxyz", "residuals_mm", "rms_mm", "max_mm", "outliers", "shift_mm",
-                       "turn_deg"]
+                       "turn_deg", "cad"]
     assert j["frame"] == "frame_fixture" and j["outliers"] == [] and j["rms_mm"] < 0.05
+    # the drawn pose beside the measured one: their distance is the shift
+    assert math.dist(j["cad"]["xyz_mm"], j["xyz_mm"]) == pytest.approx(j["shift_mm"], abs=1e-6)
     assert 1.5 < j["shift_mm"] < 3.0 and 0.4 < j["turn_deg"] < 0.6
     after = (d / "cell.toml").read_text()
     assert after.startswith(before)  # the user's text (comments too) kept; the pose added below it

@@ -29,7 +29,7 @@ FREECADCMD = shutil.which("freecadcmd") or shutil.which("FreeCADCmd")
 def _freecad_env(home: Path, out: Path) -> dict:
     """FreeCAD's environment: a fresh home (its Mod folder holds the add-on) and no olpsim on PATH."""
     return {"HOME": str(home), "PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "OLPSIM_SCENARIO_OUT": str(out),
-            "OLPSIM_ROBOTS": os.environ["OLPSIM_ROBOTS"]}
+            "OLPSIM_ROBOTS": os.environ["OLPSIM_ROBOTS"], "OLPSIM_TESTS_FREECAD": str(ROOT / "tests" / "freecad")}
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +84,8 @@ def test_the_mod_folder_is_resolved_as_freecad_does():
 
 
 def test_the_addon_imports_only_the_standard_library_and_freecad():
-    allowed = set(sys.stdlib_module_names) | {"FreeCAD", "FreeCADGui", "Import", "Part", "PySide", "olpsim_freecad"}
+    freecad = {"FreeCAD", "FreeCADGui", "Import", "Part", "Mesh", "PySide", "olpsim_freecad"}
+    allowed = set(sys.stdlib_module_names) | freecad
     for p in ADDON.rglob("*.py"):
         for n in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
             names = [a.name for a in n.names] if isinstance(n, ast.Import) else (

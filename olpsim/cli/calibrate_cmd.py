@@ -86,7 +86,7 @@ def run_frame(args) -> int:
     out = {"frame": key, **pose,
            "residuals_mm": {n: r for n, r in zip(fit.names, fit.residuals_mm, strict=True)},
            "rms_mm": fit.rms_mm, "max_mm": fit.max_mm, "outliers": list(fit.outliers),
-           "shift_mm": shift, "turn_deg": turn}
+           "shift_mm": shift, "turn_deg": turn, "cad": cv.interface_from_pose(T_cad)}
     if args.write:
         from ..calibrate.store import write_pose
 

@@ -5,7 +5,9 @@ One request per line, one answer per line, in order. A request names an operatio
 runs the command the CLI runs (:func:`olpsim.cli.main`, the same pipeline functions) and answers
 ``{"id", "status", "result"}``: ``status`` is the command's exit status and ``result`` exactly what
 the command's ``--json`` prints, the structured error (:mod:`olpsim.cli.failure`) on exit 2 or 3.
-What the command says on stderr (notes, "report written") comes back in ``stderr``.
+What the command says on stderr (notes, "report written") comes back in ``stderr``. The
+worker's own ``motion`` verifies and writes the verified motion for the add-in to show
+(:mod:`olpsim.cli.motion_op`).
 
 Warm: the stack (Pinocchio, coal, MuJoCo, the posts) is imported and the CAD kernel preloaded once
 at start, so every STEP reader child inherits them; a request costs its own work only.
@@ -35,6 +37,9 @@ FIELDS: dict[str, dict[str, tuple[type, str | None, bool]]] = {
                "overwrite": (bool, "--overwrite", False)},
     "calibrate": {"cell": (str, None, True), "points": (str, "--points", True), "frame": (str, "--frame", False),
                   "write": (bool, "--write", False)},
+    # the worker's own: verify, and the verified motion for the add-in to show (olpsim.cli.motion_op)
+    "motion": {"cell": (str, None, True), "out": (str, None, True), "robot": (str, None, False),
+               "replay": (bool, None, False), "report": (str, None, False)},
 }
 #: Operations of the worker itself.
 OWN = ("hello", "bye")
@@ -50,9 +55,9 @@ class BadRequest(ValueError):
     """A request the worker cannot read: answered with the error code ``bad_request``."""
 
 
-def argv_of(request: dict) -> list[str]:
-    """The command line of a request (checked: an unknown operation or field, a wrong type, a missing
-    field is :class:`BadRequest` naming it)."""
+def checked(request: dict) -> dict:
+    """The fields of a request, checked: an unknown operation or field, a wrong type or a missing field
+    is :class:`BadRequest` naming it."""
     op = request.get("op")
     if op not in FIELDS:
         raise BadRequest(f"op {op!r}: expected one of {', '.join([*FIELDS, *OWN])}")
@@ -60,8 +65,8 @@ def argv_of(request: dict) -> list[str]:
     unknown = sorted(set(request) - set(fields) - {"op", "id"})
     if unknown:
         raise BadRequest(f"{op}: unknown field {unknown[0]!r}; {op} takes {', '.join(fields)}")
-    argv = ["calibrate", "frame"] if op == "calibrate" else [op]
-    for name, (kind, option, required) in fields.items():
+    out = {}
+    for name, (kind, _, required) in fields.items():
         if name not in request or request[name] is None:
             if required:
                 raise BadRequest(f"{op}: the field {name!r} is required")
@@ -71,6 +76,17 @@ def argv_of(request: dict) -> list[str]:
             value = float(value)
         if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
             raise BadRequest(f"{op}: {name} = {json.dumps(value)[:60]}: expected {_words(kind)}")
+        out[name] = value
+    return out
+
+
+def argv_of(request: dict) -> list[str]:
+    """The command line of a request (:func:`checked` first)."""
+    values = checked(request)
+    op = request["op"]
+    argv = ["calibrate", "frame"] if op == "calibrate" else [op]
+    for name, value in values.items():
+        kind, option, _ = FIELDS[op][name]
         if option is None:
             argv.append(value)
         elif kind is bool:
@@ -98,9 +114,12 @@ def answer(request: dict) -> dict:
         return {"id": rid, "status": 0, "result": {"ok": True, "olpsim": __version__, "pid": os.getpid(),
                                                    "ops": [*FIELDS, *OWN], "warm": _warm_now()}}
     try:
-        argv = argv_of(request)
+        argv = argv_of(request) if op != "motion" else []
+        values = checked(request)
     except BadRequest as e:
         return {"id": rid, "status": 2, "result": failure(str(e), "bad_request").to_json()}
+    if op == "motion":
+        return {"id": rid, **_motion(values)}
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
@@ -114,6 +133,22 @@ def answer(request: dict) -> dict:
         result = failure(f"olpsim {op} printed no JSON object (exit {status})", "internal", 3).to_json()
         status = 3
     return {"id": rid, "status": status, "result": result, "stderr": err.getvalue().splitlines()}
+
+
+def _motion(values: dict) -> dict:
+    """The ``motion`` operation's status and result, its errors as the commands' are."""
+    from .failure import failure
+    from .motion_op import motion
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            status, result = motion(values["cell"], values["out"], values.get("robot"), values.get("replay"),
+                                    values.get("report"))
+        except Exception as e:  # answered as the command line would end it
+            f = failure(e)
+            status, result = f.status, f.to_json()
+    return {"status": status, "result": result, "stderr": err.getvalue().splitlines()}
 
 
 def _warm_now() -> bool:

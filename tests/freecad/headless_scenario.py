@@ -2,8 +2,7 @@
 
 FreeCAD's ``freecadcmd script.py`` exits 0 even when the script raises, so every outcome is
 written to the JSON file ``$OLPSIM_SCENARIO_OUT`` (``error`` holds a traceback when it raised).
-The cell is drawn from FreeCAD primitives the way a user models it (tools/make_freecad_cells.py):
-tool models are ``App::Part``s holding a cylinder and a ``Part::Vertex``, the wall a ``Part::Box``.
+The cell is drawn from FreeCAD primitives the way a user models it (tests/freecad/cell.py).
 """
 
 import json
@@ -39,27 +38,11 @@ def scenario() -> None:
 
     result["imports_olpsim"] = "olpsim" in sys.modules or "numpy" in sys.modules
     result["module_file"] = ofc.__file__
-    down = App.Rotation(App.Vector(0, 1, 0), 180)
+    sys.path.insert(0, os.environ["OLPSIM_TESTS_FREECAD"])  # this folder (freecadcmd may not set __file__)
+    import cell
+
     doc = App.newDocument("olpsim_cell")
-
-    def tool_model(label, at):
-        part = doc.addObject("App::Part", label)
-        part.Label = label
-        body = doc.addObject("Part::Cylinder", f"{label}_body")
-        body.Radius, body.Height = 15, 60
-        point = doc.addObject("Part::Vertex", f"{label}_point")
-        part.addObject(body)
-        part.addObject(point)
-        part.Placement = App.Placement(App.Vector(*at), down)
-        return part
-
-    step1 = tool_model("step_1", (350, -150, 250))
-    step2 = tool_model("step_2", (350, -60, 250))
-    wall = doc.addObject("Part::Box", "Box")
-    wall.Label = "wall"
-    wall.Length, wall.Width, wall.Height = 200, 20, 230
-    wall.Placement = App.Placement(App.Vector(250, -10, 0), App.Rotation())
-    doc.recompute()
+    step1, step2, wall = cell.build(doc)
 
     s = ofc.settings(doc)
     result["settings_props"] = sorted(s.PropertiesList)
@@ -77,8 +60,7 @@ def scenario() -> None:
     result["t_second_s"] = time.perf_counter() - t1
 
     # 2. a tool model moved behind the wall: the joint move to it goes through the wall
-    step2.Placement = App.Placement(App.Vector(350, 150, 250), down)
-    doc.recompute()
+    cell.behind_the_wall(step2)
     fail = ofc.verify(doc)
     result["verify_fail"] = fail
     keep("fail", ofc.export(doc))
@@ -107,7 +89,7 @@ def scenario() -> None:
     result["emit_out"] = out
 
     # 6. emit of a failing cell writes nothing
-    step1.Placement = App.Placement(App.Vector(350, 0, 150), down)  # inside the wall
+    step1.Placement = App.Placement(App.Vector(350, 0, 150), cell.DOWN)  # inside the wall
     doc.recompute()
     out2 = os.path.join(os.path.dirname(OUT), "program_fail")
     em2 = ofc.emit(doc, out2)

@@ -6,7 +6,8 @@ runs in its own environment. Errors (olpsim's exit 2 or 3, a worker that died) r
 :class:`OlpsimError` carrying olpsim's message, and leave the document unchanged. docs/freecad.md.
 
 - :func:`settings` the settings object; :func:`verify`, :func:`emit`, :func:`repair`, :func:`calibrate`;
-- :func:`tag` names a selection by the naming rules; :func:`inspect` what olpsim reads in the document.
+- :func:`tag` names a selection by the naming rules; :func:`inspect` what olpsim reads in the document;
+- :func:`show_motion` the verified motion in the document (:mod:`.motion`); :mod:`.gui` the workbench.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ from .document import export, objects_named, settings
 from .naming import tag
 from .worker import OlpsimError, call, shutdown
 
-__all__ = ["OlpsimError", "calibrate", "emit", "export", "inspect", "repair", "settings", "shutdown", "tag",
-           "verify"]
+__all__ = ["OlpsimError", "calibrate", "emit", "export", "inspect", "repair", "settings", "show_motion", "shutdown",
+           "tag", "verify"]
 
 #: The extra key of each finding: the FreeCAD objects it involves, ``[{"Name", "Label"}]``.
 OBJECTS_KEY = "freecad_objects"
@@ -101,3 +102,10 @@ def calibrate(doc=None, points: str = "", frame: str | None = None, **overrides)
     folder = export(doc, overrides)
     fields = {"frame": frame} if frame else {}
     return call("calibrate", cell=folder, points=os.path.abspath(points), **fields)[1]
+
+
+def show_motion(doc=None, report_dir: str | None = None, **overrides):
+    """The verified motion in the document: the robot's links follow it (:class:`.motion.Motion`)."""
+    from .motion import show_motion as show
+
+    return show(_doc(doc), report_dir, **overrides)

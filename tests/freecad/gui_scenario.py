@@ -1,0 +1,68 @@
+"""The workbench under FreeCAD's GUI (xvfb-run), run by tests/test_freecad_gui.py: the workbench
+activates, Verify runs from a macro (findings list, colours, TCP wire), Show motion moves the
+links, and the 3D view is saved as a PNG. Results go to ``$OLPSIM_SCENARIO_OUT`` (FreeCAD does
+not say when a script raised); FreeCAD is then ended with os._exit (no dialog about unsaved work).
+"""
+
+import json
+import os
+import sys
+import traceback
+
+OUT = os.environ["OLPSIM_SCENARIO_OUT"]
+result: dict = {}
+
+
+def scenario() -> None:
+    import FreeCAD as App  # noqa: N813
+    import FreeCADGui as Gui  # noqa: N813
+
+    sys.path.insert(0, os.environ["OLPSIM_TESTS_FREECAD"])
+    import cell
+
+    Gui.activateWorkbench("OlpsimWorkbench")
+    result["workbench"] = Gui.activeWorkbench().name() if hasattr(Gui.activeWorkbench(), "name") else \
+        type(Gui.activeWorkbench()).__name__
+    result["commands"] = sorted(c for c in Gui.listCommands() if c.startswith("olpsim_"))
+    from olpsim_freecad import gui
+
+    doc = App.newDocument("olpsim_gui")
+    _, step2, _ = cell.build(doc)
+    cell.behind_the_wall(step2)
+    ofc_settings = __import__("olpsim_freecad").settings(doc)
+    ofc_settings.verify_replay = "false"
+    report = gui.verify(doc)
+    result["ok"] = report["ok"]
+    result["findings"] = [f["kind"] for f in report["findings"]]
+    result["coloured"] = sorted(gui._coloured)
+    result["wall_colour"] = list(doc.getObject("Box").ViewObject.ShapeColor)[:3]
+    panel = Gui.Control.activeDialog()
+    result["panel"] = bool(panel)
+    path = doc.getObject("olpsim_tcp_path")
+    result["tcp_path_length_mm"] = path.Shape.Length if path is not None else 0.0
+    motion = gui.show_motion(doc)
+    result["frames"] = len(motion)
+    moving = [b for b in motion.bodies if b is not None]
+    first = [tuple(b.Placement.Base) for b in moving]
+    motion.show(len(motion) // 2)
+    moved = [b for b, p in zip(moving, first, strict=True) if (b.Placement.Base - App.Vector(*p)).Length > 1]
+    result["links_moved"] = len(moved)
+    result["links"] = len(moving)
+    Gui.SendMsgToActiveView("ViewFit")
+    Gui.ActiveDocument.ActiveView.viewIsometric()
+    Gui.SendMsgToActiveView("ViewFit")
+    shot = os.path.join(os.path.dirname(OUT), "view.png")
+    Gui.ActiveDocument.ActiveView.saveImage(shot, 800, 600, "White")
+    result["screenshot"] = shot
+    __import__("olpsim_freecad").shutdown()
+
+
+try:
+    scenario()
+    result["done"] = True
+except BaseException:
+    result["error"] = traceback.format_exc()
+finally:
+    with open(OUT, "w", encoding="utf-8") as f:
+        json.dump(result, f, indent=1)
+    os._exit(0)

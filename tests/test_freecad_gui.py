@@ -57,6 +57,11 @@ def test_show_motion_moves_the_links(gui):
     assert gui["frames"] > 10 and gui["links"] >= 6 and gui["links_moved"] >= 4
 
 
+def test_calibrate_moves_the_frame_by_the_fit(gui):
+    assert gui["calibrate_rms_mm"] < 1e-6
+    assert gui["frame_after"] == pytest.approx([302.0, -300.0, 0.0], abs=1e-6)
+
+
 def test_the_3d_view_is_not_blank(gui):
     img = Image.open(gui["screenshot"]).convert("RGB")
     assert img.size == (800, 600)

@@ -35,6 +35,8 @@ def answers(tmp_path_factory):
         {"id": "emit_fail", "op": "emit", "cell": WALL, "out": str(tmp / "out"), "replay": False},
         {"id": "emit", "op": "emit", "cell": str(ROOT / "examples" / "pick_place"), "out": str(tmp / "pp"),
          "replay": False},
+        {"id": "motion", "op": "motion", "cell": str(ROOT / "examples" / "pick_place"), "out": str(tmp / "motion"),
+         "replay": False},
         {"id": "bye", "op": "bye"},
     ]
     text = "".join((r if isinstance(r, str) else json.dumps(r)) + "\n" for r in requests)
@@ -46,7 +48,10 @@ def answers(tmp_path_factory):
     assert len(lines) == len(requests), r.stdout  # one answer per request, nothing else on stdout
     got = [json.loads(s) for s in lines]
     assert "Traceback" not in r.stderr
-    return {("bad_json" if a["id"] is None else a["id"]): a for a in got} | {"_tmp": tmp}
+    by_id = {("bad_json" if a["id"] is None else a["id"]): a for a in got}
+    by_id["emit_report"] = json.loads((tmp / "pp" / "report.json").read_text())
+    by_id["emit_report"].pop("emitted")
+    return by_id | {"_tmp": tmp}
 
 
 def test_hello_says_the_worker_is_warm(answers):
@@ -99,6 +104,21 @@ def test_emit_writes_only_a_verified_program(answers):
     assert a["status"] == 0 and a["result"]["ok"] and a["result"]["language"] == "rapid"
     assert [Path(p).name for p in a["result"]["files"]] == ["PICKPLACE.mod"]
     assert (tmp / "pp" / "PICKPLACE.mod").read_text().startswith("MODULE PICKPLACE")
+
+
+def test_motion_gives_the_report_and_the_moving_bodies(answers):
+    a = answers["motion"]
+    assert a["status"] == 0 and a["result"]["report"] == answers["emit_report"]
+    m = a["result"]["motion"]
+    assert "robot/link_6" in m["bodies"] and "tool" in m["bodies"]
+    assert len(m["t_s"]) == len(m["poses"]) == len(m["tcp_mm"]) > 10
+    assert all(len(frame) == len(m["bodies"]) and all(len(p) == 7 for p in frame) for frame in m["poses"])
+    for mesh in m["meshes"]:
+        data = Path(mesh["file"]).read_bytes()  # binary STL: 80 + 4 + 50 bytes a triangle
+        n = int.from_bytes(data[80:84], "little")
+        assert n > 0 and len(data) == 84 + 50 * n
+    # mm, not m: the IRB 120's TCP stays within its reach (580 mm) of the base, and moves
+    assert all(sum(c * c for c in p) ** 0.5 < 800 for p in m["tcp_mm"]) and max(p[0] for p in m["tcp_mm"]) > 100
 
 
 def test_bye_ends_the_session(answers):

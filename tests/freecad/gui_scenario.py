@@ -54,6 +54,23 @@ def scenario() -> None:
     shot = os.path.join(os.path.dirname(OUT), "view.png")
     Gui.ActiveDocument.ActiveView.saveImage(shot, 800, 600, "White")
     result["screenshot"] = shot
+
+    # Calibrate: four points touched 2 mm off in x: the frame moves by the fitted 2 mm
+    frame = doc.addObject("App::Part", "frame_fix")
+    frame.Label = "frame_fix"
+    marker = doc.addObject("Part::Box", "frame_fix_marker")
+    marker.Length, marker.Width, marker.Height = 30, 30, 1
+    frame.addObject(marker)
+    frame.Placement = App.Placement(App.Vector(300, -300, 0), App.Rotation())
+    doc.recompute()
+    points = os.path.join(os.path.dirname(OUT), "points.csv")
+    cad = [(300, -300, 0), (400, -300, 0), (300, -200, 0), (300, -300, 100)]
+    with open(points, "w", encoding="utf-8") as f:
+        f.write("name,cad_x,cad_y,cad_z,robot_x,robot_y,robot_z\n")
+        f.writelines(f"p{i},{x},{y},{z},{x + 2},{y},{z}\n" for i, (x, y, z) in enumerate(cad))
+    fit = gui.calibrate(doc, points, "frame_fix")
+    result["calibrate_rms_mm"] = fit["rms_mm"]
+    result["frame_after"] = list(frame.Placement.Base)
     __import__("olpsim_freecad").shutdown()
 
 

@@ -145,6 +145,7 @@ def export(doc, overrides: dict | None = None, folder: str | None = None) -> str
     import Import
 
     folder = folder or work_dir(doc)
+    os.makedirs(folder, exist_ok=True)
     doc.recompute()
     objs = top_level(doc)
     if not objs:

@@ -4,21 +4,20 @@ links, and the 3D view is saved as a PNG. Results go to ``$OLPSIM_SCENARIO_OUT``
 not say when a script raised); FreeCAD is then ended with os._exit (no dialog about unsaved work).
 """
 
-import json
 import os
 import sys
-import traceback
+
+sys.path.insert(0, os.environ["OLPSIM_TESTS_FREECAD"])  # this folder
+from play import play  # noqa: E402
 
 OUT = os.environ["OLPSIM_SCENARIO_OUT"]
 result: dict = {}
 
 
 def scenario() -> None:
+    import cell
     import FreeCAD as App  # noqa: N813
     import FreeCADGui as Gui  # noqa: N813
-
-    sys.path.insert(0, os.environ["OLPSIM_TESTS_FREECAD"])
-    import cell
 
     Gui.activateWorkbench("OlpsimWorkbench")
     result["workbench"] = Gui.activeWorkbench().name() if hasattr(Gui.activeWorkbench(), "name") else \
@@ -74,12 +73,4 @@ def scenario() -> None:
     __import__("olpsim_freecad").shutdown()
 
 
-try:
-    scenario()
-    result["done"] = True
-except BaseException:
-    result["error"] = traceback.format_exc()
-finally:
-    with open(OUT, "w", encoding="utf-8") as f:
-        json.dump(result, f, indent=1)
-    os._exit(0)
+play(scenario, OUT, result, end=True)

@@ -5,21 +5,17 @@ written to the JSON file ``$OLPSIM_SCENARIO_OUT`` (``error`` holds a traceback w
 The cell is drawn from FreeCAD primitives the way a user models it (tests/freecad/cell.py).
 """
 
-import json
 import os
 import shutil
 import sys
 import time
-import traceback
+
+sys.path.insert(0, os.environ["OLPSIM_TESTS_FREECAD"])  # this folder (freecadcmd may not set __file__)
+from play import play  # noqa: E402
 
 OUT = os.environ["OLPSIM_SCENARIO_OUT"]
 KEEP = os.path.join(os.path.dirname(OUT), "exported")
 result: dict = {"steps": []}
-
-
-def save() -> None:
-    with open(OUT, "w", encoding="utf-8") as f:
-        json.dump(result, f, indent=1)
 
 
 def keep(name: str, folder: str) -> None:
@@ -38,7 +34,6 @@ def scenario() -> None:
 
     result["imports_olpsim"] = "olpsim" in sys.modules or "numpy" in sys.modules
     result["module_file"] = ofc.__file__
-    sys.path.insert(0, os.environ["OLPSIM_TESTS_FREECAD"])  # this folder (freecadcmd may not set __file__)
     import cell
 
     doc = App.newDocument("olpsim_cell")
@@ -106,10 +101,4 @@ def scenario() -> None:
     ofc.shutdown()
 
 
-try:
-    scenario()
-    result["done"] = True
-except BaseException:
-    result["error"] = traceback.format_exc()
-finally:
-    save()
+play(scenario, OUT, result)

@@ -143,6 +143,17 @@ def test_an_error_carries_olpsims_message_and_changes_nothing(scenario):
     assert scenario["unchanged_after_error"] is True
 
 
+def test_a_dead_worker_is_an_error_and_the_next_call_starts_another(scenario):
+    e = scenario["worker_died"]
+    assert e is not None and e["status"] == 3 and e["error"]["code"] == "worker_died"
+    assert "the olpsim worker ended" in e["message"] and scenario["unchanged_after_death"] is True
+    assert scenario["verify_repaired"]["ok"] is True  # asked of a new worker
+
+
+def test_settings_are_saved_with_the_document(scenario):
+    assert scenario["settings_reloaded"] == {"program_name": "FCCELL", "verify_replay": "false"}
+
+
 def test_repair_inserts_vias_and_the_cell_then_passes(scenario, capsys):
     rep = scenario["repair"]
     assert rep["ok"] is True and rep["inserted"] and all(v["Label"].startswith("via_2_") for v in rep["inserted"])

@@ -57,6 +57,11 @@ def test_show_motion_moves_the_links(gui):
     assert gui["frames"] > 10 and gui["links"] >= 6 and gui["links_moved"] >= 4
 
 
+def test_the_settings_panel_and_tag_from_a_macro(gui):
+    assert gui["speed_setting"] == "150"
+    assert gui["tagged"] == ["risk_clamp zone"] and gui["tagged_label"] == "risk_clamp zone"
+
+
 def test_calibrate_moves_the_frame_by_the_fit(gui):
     assert gui["calibrate_rms_mm"] < 1e-6
     assert gui["frame_after"] == pytest.approx([302.0, -300.0, 0.0], abs=1e-6)

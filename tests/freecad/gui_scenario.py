@@ -54,6 +54,17 @@ def scenario() -> None:
     Gui.ActiveDocument.ActiveView.saveImage(shot, 800, 600, "White")
     result["screenshot"] = shot
 
+    # Settings: the task panel writes the settings object; Tag: the selection labelled
+    panel = gui.SettingsPanel(doc)
+    panel.edits["motion.linear_speed_mm_s"].setText("150")
+    panel.accept()
+    result["speed_setting"] = ofc_settings.motion_linear_speed_mm_s
+    box = doc.addObject("Part::Box", "Clamp")
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(box)
+    result["tagged"] = gui.tag_selection("risk", name="clamp zone")
+    result["tagged_label"] = box.Label
+
     # Calibrate: four points touched 2 mm off in x: the frame moves by the fitted 2 mm
     frame = doc.addObject("App::Part", "frame_fix")
     frame.Label = "frame_fix"

@@ -69,6 +69,25 @@ def scenario() -> None:
         result["error_raised"] = {"message": str(e), "error": e.error, "status": e.status}
     result["unchanged_after_error"] = before == sorted(o.Name for o in doc.Objects)
 
+    # 3b. the worker killed while a request is on its way (its death not seen before it is sent):
+    # that request raises, the next starts a new worker
+    import signal
+
+    from olpsim_freecad import worker as w
+
+    os.kill(w.worker().proc.pid, signal.SIGKILL)
+    w.worker().proc.wait()
+    alive = w.Worker.alive
+    w.Worker.alive = lambda self: True
+    try:
+        ofc.verify(doc)
+        result["worker_died"] = None
+    except ofc.OlpsimError as e:
+        result["worker_died"] = {"message": str(e), "error": e.error, "status": e.status}
+    finally:
+        w.Worker.alive = alive
+    result["unchanged_after_death"] = before == sorted(o.Name for o in doc.Objects)
+
     # 4. repair: vias in the document, and the cell then passes
     rep = ofc.repair(doc, time_limit_s=5.0)
     result["repair"] = {"ok": rep.get("ok"), "inserted": rep.get("inserted"), "written": rep.get("written")}
@@ -90,6 +109,15 @@ def scenario() -> None:
     em2 = ofc.emit(doc, out2)
     result["emit_fail"] = {"ok": em2["ok"], "files": em2["files"],
                            "written": sorted(os.listdir(out2)) if os.path.isdir(out2) else []}
+
+    # 6b. the settings are saved with the document
+    saved = os.path.join(os.path.dirname(OUT), "cell.FCStd")
+    doc.saveAs(saved)
+    App.closeDocument(doc.Name)
+    doc = App.openDocument(saved)
+    result["settings_reloaded"] = {"program_name": doc.getObject("olpsim_settings").program_name,
+                                   "verify_replay": doc.getObject("olpsim_settings").verify_replay}
+    wall = doc.getObject("Box")
 
     # 7. tag: a rule name checked before the label changes
     try:

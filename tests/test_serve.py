@@ -136,3 +136,21 @@ def test_requests_become_the_commands_argv():
         argv_of({"op": "emit", "cell": "c"})
     with pytest.raises(BadRequest, match="a whole number"):
         argv_of({"op": "repair", "cell": "c", "out": "o", "seed": True})
+
+
+def test_sigterm_ends_an_idle_worker_with_143():
+    import signal
+
+    p = subprocess.Popen([sys.executable, "-m", "olpsim", "serve"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    try:
+        p.stdin.write('{"id": 1, "op": "hello"}\n')
+        p.stdin.flush()
+        assert json.loads(p.stdout.readline())["result"]["warm"] is True  # waiting for the next request now
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 143 and err.strip().splitlines() == ["olpsim: terminated (SIGTERM)"], err

@@ -177,6 +177,7 @@ def run(args) -> int:
         warm()
     from .. import files
 
+    status = 0
     for raw in sys.stdin:
         if not raw.strip():
             continue
@@ -195,7 +196,10 @@ def run(args) -> int:
             reply = answer(request)
         channel.write(json.dumps(reply, allow_nan=False, separators=(",", ":")) + "\n")
         channel.flush()
-        if (isinstance(request, dict) and request.get("op") == "bye") or reply["status"] >= 128:
-            break  # asked to, or interrupted (SIGINT, SIGTERM): the worker ends with the request
+        if reply["status"] >= 128:
+            status = reply["status"]
+            break  # interrupted (SIGINT, SIGTERM): the worker ends with the request, with its status
+        if isinstance(request, dict) and request.get("op") == "bye":
+            break
     channel.close()
-    return 0
+    return status

@@ -183,8 +183,23 @@ def test_emit_of_a_failing_cell_writes_nothing(scenario):
 
 def test_tag_checks_the_naming_rules(scenario):
     assert "step_2 is labelled so already" in scenario["tag_duplicate"]
+    assert "FreeCAD's copy of step_1" in scenario["tag_copy"]
     assert scenario["tag_frame"] == "frame_fix"
 
 
 def test_a_second_verify_costs_a_fraction_of_the_first(scenario):
     assert scenario["t_second_s"] <= 0.5 * scenario["t_first_s"]
+
+
+def test_the_worker_runs_in_olpsims_python_not_freecads():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("ofc_worker", ADDON / "olpsim_freecad" / "worker.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)  # the module needs no FreeCAD
+    rec = {"command": ["/venv/bin/python", "-m", "olpsim"], "pythonpath": "/src"}
+    env = mod.worker_env({"PYTHONPATH": "/freecad/lib", "PYTHONHOME": "/freecad", "HOME": "/h",
+                          "LD_LIBRARY_PATH": "/usr/local/lib"}, rec)
+    assert env == {"PYTHONPATH": "/src", "HOME": "/h", "LD_LIBRARY_PATH": "/usr/local/lib"}
+    appimage = mod.worker_env({"APPIMAGE": "/x.AppImage", "LD_LIBRARY_PATH": "/tmp/.mount/usr/lib"}, rec)
+    assert "LD_LIBRARY_PATH" not in appimage

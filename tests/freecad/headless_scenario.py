@@ -125,6 +125,11 @@ def scenario() -> None:
         result["tag_duplicate"] = None
     except ValueError as e:
         result["tag_duplicate"] = str(e)
+    try:
+        ofc.tag(wall, "step", 1001)
+        result["tag_copy"] = None
+    except ValueError as e:
+        result["tag_copy"] = str(e)
     result["tag_frame"] = ofc.tag(doc.addObject("Part::Box", "Fixture"), "frame", name="fix")
     ofc.shutdown()
 

@@ -36,6 +36,23 @@ def rule_name(role: str, number: int | str | None = None, ops: str = "", name: s
     return f"{role}_{name}"
 
 
+_NUMBERED = re.compile(r"(step|path)_([0-9]+)([A-Z]*)", re.I)
+
+
+def _copy_of(label: str, other: str) -> str | None:
+    """``other`` when ``label`` is its FreeCAD copy's name (``step_3001`` of ``step_3``: its number
+    followed by three digits) or the other way round."""
+    a, b = _NUMBERED.fullmatch(label), _NUMBERED.fullmatch(other)
+    if a is None or b is None or a.group(1).lower() != b.group(1).lower():
+        return None
+    na, nb = a.group(2), b.group(2)
+    if len(na) == len(nb) + 3 and na.startswith(nb):
+        return other
+    if len(nb) == len(na) + 3 and nb.startswith(na):
+        return other
+    return None
+
+
 def tag(obj, role: str, number: int | str | None = None, ops: str = "", name: str | None = None,
         k: int | str | None = None) -> str:
     """Label ``obj`` (a FreeCAD object) as a component of ``role`` (:func:`rule_name`); another object of
@@ -43,7 +60,13 @@ def tag(obj, role: str, number: int | str | None = None, ops: str = "", name: st
     ``step_3001``, which olpsim refuses as a copy)."""
     label = rule_name(role, number, ops, name, k)
     for other in obj.Document.Objects:
-        if other is not obj and other.Label.lower() == label.lower():
+        if other is obj:
+            continue
+        if other.Label.lower() == label.lower():
             raise ValueError(f"{label}: {other.Name} is labelled so already")
+        copy = _copy_of(label, other.Label)
+        if copy:
+            raise ValueError(f"{label}: it reads as FreeCAD's copy of {copy} ({other.Name}), which olpsim refuses; "
+                             "choose another number")
     obj.Label = label
     return label

@@ -37,14 +37,23 @@ def installed() -> dict:
                            "again", "file": RECORD, "line": None}) from None
 
 
+def worker_env(environ, rec: dict) -> dict:
+    """The worker's environment: FreeCAD's, without what points a Python at FreeCAD's own (its
+    PYTHONPATH and PYTHONHOME; an AppImage's libraries), with the recorded olpsim package on the path."""
+    env = {k: v for k, v in environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    if env.get("APPIMAGE"):  # FreeCAD's AppImage points the loader at its own libraries
+        env.pop("LD_LIBRARY_PATH", None)
+    if rec.get("pythonpath"):  # the olpsim package the install ran from
+        env["PYTHONPATH"] = rec["pythonpath"]
+    return env
+
+
 class Worker:
     """One ``olpsim serve`` process; :meth:`ask` sends a request and waits for its answer."""
 
     def __init__(self, record: dict | None = None):
         rec = installed() if record is None else record
-        env = dict(os.environ)
-        if rec.get("pythonpath"):  # the olpsim package the install ran from, first on its path
-            env["PYTHONPATH"] = os.pathsep.join([rec["pythonpath"], *filter(None, [env.get("PYTHONPATH")])])
+        env = worker_env(os.environ, rec)
         self.log = tempfile.TemporaryFile(mode="w+", encoding="utf-8")  # the worker's stderr, for a crash's message
         self.proc = subprocess.Popen([*rec["command"], "serve"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                      stderr=self.log, env=env, text=True, encoding="utf-8", bufsize=1)

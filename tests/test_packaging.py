@@ -41,6 +41,8 @@ def test_wheel_contains_robot_library(tmp_path):
     assert "olpsim/py.typed" in names
     assert "olpsim/cli/__init__.py" in names
     assert "olpsim/report/view3d.js" in names  # the 3D view's glue, read beside its module
+    for name in ("Init.py", "InitGui.py", "olpsim_freecad/cell_keys.json", "olpsim_freecad/olpsim.svg"):
+        assert f"olpsim/freecad_addon/{name}" in names  # what olpsim freecad install copies
     entry = [n for n in names if n.endswith("entry_points.txt")]
     assert entry and "olpsim = olpsim.cli:console" in zipfile.ZipFile(wheel).read(entry[0]).decode()
     eps = zipfile.ZipFile(wheel).read(entry[0]).decode()

@@ -113,10 +113,16 @@ def test_motion_gives_the_report_and_the_moving_bodies(answers):
     assert "robot/link_6" in m["bodies"] and "tool" in m["bodies"]
     assert len(m["t_s"]) == len(m["poses"]) == len(m["tcp_mm"]) > 10
     assert all(len(frame) == len(m["bodies"]) and all(len(p) == 7 for p in frame) for frame in m["poses"])
+    from olpsim.report.scene3d import link_visuals
+    from olpsim.robot import load_robot
+
+    checked = link_visuals(load_robot("abb_irb120"), collision=True)
     for mesh in m["meshes"]:
         data = Path(mesh["file"]).read_bytes()  # binary STL: 80 + 4 + 50 bytes a triangle
         n = int.from_bytes(data[80:84], "little")
         assert n > 0 and len(data) == 84 + 50 * n
+        if mesh["role"] == "robot":  # the link as the collision check sees it
+            assert n == len(checked[mesh["name"].split("/", 1)[1]][1])
     # mm, not m: the IRB 120's TCP stays within its reach (580 mm) of the base, and moves
     assert all(sum(c * c for c in p) ** 0.5 < 800 for p in m["tcp_mm"]) and max(p[0] for p in m["tcp_mm"]) > 100
 

@@ -5,7 +5,8 @@ Writes into ``out``: one binary STL per moving body (a robot link, the tool, a c
 the body's own frame) and answers the report (what ``verify --json`` prints) with the motion: per
 shown frame its time, each moving body's pose in {U} (mm, quaternion w x y z) and the TCP (mm).
 The bodies and frames are those of report.html's 3D view (:func:`olpsim.report.scene3d.build_view`:
-the robot's URDF visuals, frames a real sample each, about 30 a second).
+frames a real sample each, about 30 a second), the links drawn as the collision check sees them
+(their URDF collision geometry, a mesh by its convex hull).
 """
 
 from __future__ import annotations
@@ -48,12 +49,17 @@ def motion(cell_arg: str, out: str, robot: str | None = None, replay: bool | Non
         write_report_dir(report_dir, report, spec=spec, view=view)
     shown: dict = {"bodies": [], "meshes": [], "t_s": [], "poses": [], "tcp_mm": []}
     if view is not None:
+        from ..report.scene3d import link_visuals
+
+        checked = link_visuals(spec, collision=True)  # the links as the collision check sees them
         folder = ensure_dir(out)
         for i, m in enumerate(view.meshes):
             if m.body < 0:
                 continue  # the cell's own geometry is in the document already
             name = f"body_{i:02d}.stl"
-            write_stl(folder / name, m.vertices, m.faces)
+            link = m.name.split("/", 1)[1] if m.role == "robot" else ""
+            v, f = checked[link] if link in checked else (m.vertices, m.faces)
+            write_stl(folder / name, v, f)
             shown["meshes"].append({"name": m.name, "role": m.role, "body": m.body, "file": str(folder / name)})
         xyzq = np.asarray(view.poses, float)  # (k, b, 7): x y z qx qy qz qw, m
         shown["bodies"] = list(view.bodies)

@@ -105,8 +105,10 @@ def _primitive(geo):
     return None
 
 
-def link_visuals(spec: RobotSpec) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Per URDF link with visuals: (vertices, faces) in the link frame."""
+def link_visuals(spec: RobotSpec, collision: bool = False) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per URDF link with visuals: (vertices, faces) in the link frame. ``collision``: the link's
+    collision geometry instead, as the verification checks it (a mesh by its convex hull,
+    :func:`olpsim.verify.collide.cell_geometry`)."""
     import trimesh
     import yourdfpy
 
@@ -116,7 +118,7 @@ def link_visuals(spec: RobotSpec) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     out = {}
     for link in urdf.robot.links:
         parts = []
-        for v in link.visuals:
+        for v in link.collisions if collision else link.visuals:
             geo = v.geometry
             mesh = _primitive(geo)
             if mesh is None and geo.mesh is not None:
@@ -125,6 +127,8 @@ def link_visuals(spec: RobotSpec) -> dict[str, tuple[np.ndarray, np.ndarray]]:
                 mesh = loaded
                 if geo.mesh.scale is not None:
                     mesh.apply_scale(np.broadcast_to(np.asarray(geo.mesh.scale, float), 3))
+                if collision:
+                    mesh = mesh.convex_hull
             if mesh is None:
                 continue
             T = np.eye(4) if v.origin is None else np.asarray(v.origin, float)

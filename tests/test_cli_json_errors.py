@@ -98,3 +98,19 @@ def test_a_calibration_outlier_with_json(capsys, tmp_path):
     assert code == 2
     d = json.loads(out)
     assert d["error"]["file"] == str(pts) and "RMS" in d["error"]["message"]
+
+
+def test_an_internal_error_with_json(capsys, monkeypatch):
+    """A bug (exit 3): the error object too, with no traceback on either stream."""
+    from olpsim.cli import robots_cmd
+
+    def broken(args):
+        raise RuntimeError("a bug\nover two lines")
+
+    monkeypatch.setattr(robots_cmd, "run", broken)
+    monkeypatch.delenv("OLPSIM_DEBUG", raising=False)
+    assert main(["robots", "--json"]) == 3
+    out, err = capsys.readouterr()
+    d = json.loads(out)
+    assert d["error"]["code"] == "internal" and d["error"]["message"].startswith("RuntimeError: a bug | over two")
+    assert "Traceback" not in err and err.startswith("olpsim: internal error: RuntimeError: a bug")

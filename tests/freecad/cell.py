@@ -1,6 +1,7 @@
 """The test cell, drawn in FreeCAD from primitives as a user models it (tools/make_freecad_cells.py):
 tool models are ``App::Part``s holding a cylinder and a ``Part::Vertex``; the wall is a box
-``Box`` labelled ``wall``. Imported by the scenarios that freecadcmd and FreeCAD's GUI run."""
+``Box`` labelled ``wall``, filed in a folder of the tree. Imported by the scenarios that freecadcmd
+and FreeCAD's GUI run."""
 
 import FreeCAD as App  # noqa: N813
 
@@ -27,6 +28,8 @@ def build(doc):
     wall.Label = "wall"
     wall.Length, wall.Width, wall.Height = 200, 20, 230
     wall.Placement = App.Placement(App.Vector(250, -10, 0), App.Rotation())
+    folder = doc.addObject("App::DocumentObjectGroup", "Obstacles")  # a folder of the tree, as users file things
+    folder.addObject(wall)
     doc.recompute()
     return step1, step2, wall
 

@@ -125,13 +125,20 @@ def work_dir(doc) -> str:
     return d
 
 
+#: Groups that only file objects away (the tree's folders): what they hold counts as top-level.
+FOLDERS = ("App::DocumentObjectGroup",)
+
+
 def top_level(doc) -> list:
-    """The document's top-level objects with a shape (what a user selects to export the cell)."""
+    """The document's top-level objects with a shape (what a user selects to export the cell); an
+    object in a folder (``App::DocumentObjectGroup``) counts as top-level."""
     out = []
     for o in doc.Objects:
-        if o.Name.startswith(OWN_PREFIX) or o.Label.startswith(OWN_PREFIX) or not hasattr(o, "Shape"):
+        if o.Name.startswith(OWN_PREFIX) or o.Label.startswith(OWN_PREFIX):
             continue
-        if any(not p.Name.startswith(OWN_PREFIX) for p in o.InList):
+        if not hasattr(o, "Shape") and o.TypeId != "App::Link":
+            continue
+        if any(not p.Name.startswith(OWN_PREFIX) and p.TypeId not in FOLDERS for p in o.InList):
             continue  # inside an App::Part, or the base of a boolean
         if o.TypeId.startswith("App::Origin") or o.TypeId in ("App::Line", "App::Plane"):
             continue

@@ -59,6 +59,7 @@ def test_show_motion_moves_the_links(gui):
 
 def test_the_settings_panel_and_tag_from_a_macro(gui):
     assert gui["speed_setting"] == "150"
+    assert json.loads(gui["operations_setting"]) == {"C": {"kind": "io", "do": 7, "value": True, "wait_s": 0.2}}
     assert gui["tagged"] == ["risk_clamp zone"] and gui["tagged_label"] == "risk_clamp zone"
 
 

@@ -57,8 +57,13 @@ def scenario() -> None:
     # Settings: the task panel writes the settings object; Tag: the selection labelled
     panel = gui.SettingsPanel(doc)
     panel.edits["motion.linear_speed_mm_s"].setText("150")
+    from PySide import QtGui
+
+    for c, text in enumerate(["c", "io", "7", "true", "0.2"]):
+        panel.ops.setItem(0, c, QtGui.QTableWidgetItem(text))
     panel.accept()
     result["speed_setting"] = ofc_settings.motion_linear_speed_mm_s
+    result["operations_setting"] = ofc_settings.operations
     box = doc.addObject("Part::Box", "Clamp")
     Gui.Selection.clearSelection()
     Gui.Selection.addSelection(box)

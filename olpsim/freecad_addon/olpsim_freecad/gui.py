@@ -229,8 +229,30 @@ class MotionPanel:
 #: The settings the panel shows (the shop floor's: robot, speeds, home, approach/retract, cycles,
 #: operations and their I/O); every other key is a property of the settings object.
 PANEL_KEYS = ["robot", "program.name", "program.cycles", "motion.joint_speed_pct", "motion.linear_speed_mm_s",
-              "motion.home_deg", "motion.approach_mm", "motion.retract_mm", "motion.zone", "tool.xyz_mm",
-              "operations"]
+              "motion.home_deg", "motion.approach_mm", "motion.retract_mm", "motion.zone", "tool.xyz_mm"]
+#: The columns of the operations table: an operation letter's keys (docs/cell_toml.md, [operations.<letter>]).
+OP_COLUMNS = ["letter", "kind", "do", "value", "wait_s", "wait_di", "wait_di_value"]
+OP_ROWS = 6
+
+
+def operations_from_rows(rows: list) -> dict:
+    """The ``operations`` table of the panel's rows (``[letter, kind, do, ...]`` as text; an empty cell
+    is olpsim's default): ``{"A": {"kind": "grasp", "do": 2}}``."""
+    out: dict = {}
+    for row in rows:
+        letter = (row[0] or "").strip().upper()
+        if not letter:
+            continue
+        values = {}
+        for col, text in zip(OP_COLUMNS[1:], row[1:], strict=False):
+            text = (text or "").strip()
+            if text:
+                try:
+                    values[col] = json.loads(text.lower() if text.lower() in ("true", "false") else text)
+                except ValueError:
+                    values[col] = text
+        out[letter] = values
+    return out
 
 
 class SettingsPanel:
@@ -251,14 +273,31 @@ class SettingsPanel:
             e.setToolTip(f"{k.get('doc', '')} ({k.get('type', '')})")
             lay.addRow(key, e)
             self.edits[key] = e
+        ops = json.loads(self.obj.operations) if self.obj.operations.strip() else {}
+        self.ops = QtGui.QTableWidget(max(OP_ROWS, len(ops) + 2), len(OP_COLUMNS))
+        self.ops.setHorizontalHeaderLabels(OP_COLUMNS)
+        self.ops.setToolTip(docs.get("operations", {}).get("doc", "") + ": a row per operation letter (A-Z); "
+                            "an empty cell is olpsim's default")
+        for r, (letter, values) in enumerate(sorted(ops.items())):
+            self.ops.setItem(r, 0, QtGui.QTableWidgetItem(letter))
+            for c, col in enumerate(OP_COLUMNS[1:], 1):
+                if col in values:
+                    v = values[col]
+                    self.ops.setItem(r, c, QtGui.QTableWidgetItem(v if isinstance(v, str) else json.dumps(v)))
+        lay.addRow(QtGui.QLabel("operations and their I/O"))
+        lay.addRow(self.ops)
         lay.addRow(QtGui.QLabel(f"Every other cell.toml key: the properties of {SETTINGS}."))
+
+    def rows(self) -> list:
+        t = self.ops
+        return [[t.item(r, c).text() if t.item(r, c) is not None else "" for c in range(t.columnCount())]
+                for r in range(t.rowCount())]
 
     def accept(self):
         for key, e in self.edits.items():
-            text = e.text().strip()
-            if key == "operations" and text:
-                json.loads(text)  # a table: JSON, e.g. {"A": {"kind": "grasp", "do": 2}}
-            setattr(self.obj, prop_name(key), text)
+            setattr(self.obj, prop_name(key), e.text().strip())
+        ops = operations_from_rows(self.rows())
+        self.obj.operations = json.dumps(ops) if ops else ""
         Gui.Control.closeDialog()
 
     def reject(self):

@@ -203,3 +203,18 @@ def test_the_worker_runs_in_olpsims_python_not_freecads():
     assert env == {"PYTHONPATH": "/src", "HOME": "/h", "LD_LIBRARY_PATH": "/usr/local/lib"}
     appimage = mod.worker_env({"APPIMAGE": "/x.AppImage", "LD_LIBRARY_PATH": "/tmp/.mount/usr/lib"}, rec)
     assert "LD_LIBRARY_PATH" not in appimage
+
+
+def test_install_replaces_its_own_addon_and_nothing_else(tmp_path, capsys):
+    assert main(["freecad", "install", "--mod-dir", str(tmp_path / "Mod")]) == 0
+    (tmp_path / "Mod" / "olpsim" / "stale.txt").write_text("from an older install")
+    assert main(["freecad", "install", "--mod-dir", str(tmp_path / "Mod")]) == 0
+    assert not (tmp_path / "Mod" / "olpsim" / "stale.txt").exists()
+    assert (tmp_path / "Mod" / "olpsim" / "package.xml").is_file()
+    other = tmp_path / "Other"
+    (other / "olpsim").mkdir(parents=True)
+    (other / "olpsim" / "mine.txt").write_text("a user's folder")
+    capsys.readouterr()
+    assert main(["freecad", "install", "--mod-dir", str(other), "--json"]) == 2
+    assert "is not the olpsim add-on" in json.loads(capsys.readouterr().out)["error"]["message"]
+    assert sorted(p.name for p in (other / "olpsim").iterdir()) == ["mine.txt"]

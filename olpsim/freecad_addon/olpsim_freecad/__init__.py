@@ -15,15 +15,12 @@ from __future__ import annotations
 import json
 import os
 
-from .document import export, objects_named, settings
+from .document import OBJECTS_KEY, export, settings, with_objects
 from .naming import tag
 from .worker import OlpsimError, call, shutdown
 
-__all__ = ["OlpsimError", "calibrate", "emit", "export", "inspect", "repair", "settings", "show_motion", "shutdown",
-           "tag", "verify"]
-
-#: The extra key of each finding: the FreeCAD objects it involves, ``[{"Name", "Label"}]``.
-OBJECTS_KEY = "freecad_objects"
+__all__ = ["OBJECTS_KEY", "OlpsimError", "calibrate", "emit", "export", "inspect", "repair", "settings", "show_motion",
+           "shutdown", "tag", "verify", "with_objects"]
 
 
 def _doc(doc):
@@ -33,18 +30,6 @@ def _doc(doc):
     if doc is None:
         raise OlpsimError({"code": "bad_input", "message": "no document is open", "file": None, "line": None})
     return doc
-
-
-def _names(finding: dict) -> list:
-    cause = finding.get("cause") or {}
-    return [finding.get("source"), *(finding.get("bodies") or []), cause.get("worst_source")]
-
-
-def with_objects(doc, report: dict) -> dict:
-    """``report`` with, in each finding, the FreeCAD objects it names under :data:`OBJECTS_KEY`."""
-    for f in report.get("findings") or []:
-        f[OBJECTS_KEY] = [{"Name": o.Name, "Label": o.Label} for o in objects_named(doc, _names(f))]
-    return report
 
 
 def inspect(doc=None, **overrides) -> dict:

@@ -180,3 +180,19 @@ def objects_named(doc, names) -> list:
             seen.add(o.Name)
             out.append(o)
     return out
+
+
+#: The extra key of each finding: the FreeCAD objects it involves, ``[{"Name", "Label"}]``.
+OBJECTS_KEY = "freecad_objects"
+
+
+def _names(finding: dict) -> list:
+    cause = finding.get("cause") or {}
+    return [finding.get("source"), *(finding.get("bodies") or []), cause.get("worst_source")]
+
+
+def with_objects(doc, report: dict) -> dict:
+    """``report`` with, in each finding, the FreeCAD objects it names under :data:`OBJECTS_KEY`."""
+    for f in report.get("findings") or []:
+        f[OBJECTS_KEY] = [{"Name": o.Name, "Label": o.Label} for o in objects_named(doc, _names(f))]
+    return report

@@ -11,7 +11,7 @@ import os
 
 import FreeCAD as App  # noqa: N813
 
-from .document import OWN_PREFIX, export, work_dir
+from .document import OWN_PREFIX, export, with_objects, work_dir
 from .worker import call
 
 PATH = "olpsim_tcp_path"
@@ -78,8 +78,6 @@ def show_motion(doc, report_dir: str | None = None, **overrides) -> Motion:
     """Verify the document and show its verified motion (:class:`Motion`); ``report_dir``: also
     report.json and report.html there. ``Motion.report`` is the dict :func:`olpsim_freecad.verify`
     returns."""
-    from . import with_objects
-
     folder = export(doc, overrides)
     fields = {"report": report_dir} if report_dir else {}
     _, result, _ = call("motion", cell=folder, out=os.path.join(work_dir(doc), "motion"), **fields)

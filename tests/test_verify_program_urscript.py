@@ -1,4 +1,4 @@
-"""``olpsim verify CELL --program FILE.script``: a URScript program read (olpsim/program/urscript.py) and
+"""``olpsim verify CELL --program FILE.script``: a URScript program read (olpsim/codegen/urscript/reader.py) and
 verified on the UR5e example cell, findings on the program's lines (docs/verify_program.md §URScript)."""
 
 from __future__ import annotations
@@ -12,11 +12,10 @@ import pytest
 from olpsim import conventions as cv
 from olpsim import pipeline
 from olpsim.cli import main
-from olpsim.codegen.urscript.read import read_urscript as post_reader
-from olpsim.program import ProgramReadError, language_of, read_program
-from olpsim.program.build import build
 from olpsim.codegen.model import WaitIn
 from olpsim.codegen.urscript.reader import read_urscript
+from olpsim.program import ProgramReadError, language_of, read_program
+from olpsim.program.build import build
 from olpsim.robot import robot_for
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -74,23 +73,21 @@ def _edited(tmp_path: Path, old: str, new: str) -> Path:
     return _write(tmp_path, TEXT.replace(old, new))
 
 
-def test_the_golden_program_reads_as_the_posts_own_reader_reads_it():
+def test_the_golden_program_reads_with_its_cycles_unrolled():
     prog = read_urscript(TEXT, GOLDEN.name)
-    post = post_reader(TEXT)
-    body = [s for s in post.statements if s.op in ("MOVEJ", "MOVEL", "MOVEC")]
-    loop = next(s for s in post.statements if s.op == "LOOP")
-    inside = [s for s in body if loop.line < s.line]
-    # the loop unrolled: the moves outside it once, the ones inside it `count` times
-    assert len(prog.moves) == len(body) + (loop.args["count"] - 1) * (len(inside) - 1)
-    by_line = {s.line: s for s in body}
+    moves = [i for i, s in enumerate(LINES, 1) if s.strip().startswith(("movej(", "movel(", "movec("))]
+    loop = next(i for i, s in enumerate(LINES, 1) if s.strip() == "while cycle < 2:")
+    end = next(i for i, s in enumerate(LINES, 1) if s.strip() == "cycle = cycle + 1")
+    inside = [i for i in moves if loop < i < end]
+    before, after = [i for i in moves if i < loop], [i for i in moves if i > end]
+    assert [m.at.line for m in prog.moves] == before + 2 * inside + after
     for m in prog.moves:
-        s = by_line[m.at.line]
+        line = LINES[m.at.line - 1]
         if m.kind == "MoveAbsJ":
-            assert m.joints == pytest.approx(s.args["q"], abs=0)
-            assert m.joint_speed == pytest.approx(s.args["v"])
+            assert m.joints == pytest.approx([float(v) for v in line.split("[")[1].split("]")[0].split(",")], abs=0)
+            assert m.joint_speed == pytest.approx(0.942478) and m.acceleration == pytest.approx(4.712389)
         else:
-            assert m.target is not None
-            assert m.target.T_B_T == pytest.approx(cv.pose_from_ur(s.args["pose"]), abs=1e-12)
+            assert m.target is not None and (m.tcp, m.acceleration) == (0.15, 0.75)
     waits = [s for s in prog.steps if isinstance(s, WaitIn)]
     assert [(w.signal, w.value) for w in waits] == [(2, True)] * 4
     assert prog.tool(f"set_tcp (line {5})").T_F_T[:3, 3] == pytest.approx([0, 0, 0.11])

@@ -1,6 +1,7 @@
 """What the URScript post states of a motion: ``a=``/``v=`` and the TCP target in the Base frame.
 
-Shared by the post (:mod:`.post`) and its round trip (:mod:`.compare`); the reasons are in
+The post (:mod:`.post`) writes these numbers and states them to the read-back
+(:meth:`~.post.UrScriptPost.statement`), rounded as written; the reasons are in
 docs/urscript.md §4. ``movej``'s ``v`` is the speed of the leading axis (the one that travels
 farthest): written as the leading axis's speed in verify's timing of the same move, so the
 controller's synchronised move is the verified one (where a loop's first move starts from two
@@ -71,17 +72,21 @@ def lead_speed(spec: RobotSpec, pct: float, q_from: np.ndarray | None, q_to: np.
     return p * float((vmax[moving] * lead / dq[moving]).min())
 
 
-def joint_speed(spec: RobotSpec, m: SolvedMotion, starts: list[np.ndarray] | None = None) -> str:
-    """``a=.., v=..`` of a movej: the leading axis's speed verify timed from each joint vector the
-    move can start from (``starts``, :func:`predecessors`), the smallest of them; a = 5 v."""
+def _av(v: float) -> tuple[float, float]:
+    """(a, v) as written: a = 5 v, both rounded to :data:`DECIMALS_SPEED`."""
+    return float(num(ACCEL_RATE * v)), float(num(v))
+
+
+def joint_speed(spec: RobotSpec, m: SolvedMotion, starts: list[np.ndarray] | None = None) -> tuple[float, float]:
+    """(a, v) of a movej as written: the leading axis's speed verify timed from each joint vector
+    the move can start from (``starts``, :func:`predecessors`), the smallest of them; a = 5 v."""
     pct = float(m.instruction.speed.joint_pct)
     froms: list[np.ndarray | None] = list(starts) if starts else [None]
-    v = min(lead_speed(spec, pct, q0, np.asarray(m.joints)) for q0 in froms)
-    return f"a={num(ACCEL_RATE * v)}, v={num(v)}"
+    return _av(min(lead_speed(spec, pct, q0, np.asarray(m.joints)) for q0 in froms))
 
 
-def tcp_speed(m: SolvedMotion) -> str:
-    """``a=.., v=..`` of a movel/movec: the TCP speed verify timed, a = 5 v."""
+def tcp_speed(m: SolvedMotion) -> tuple[float, float]:
+    """(a, v) of a movel/movec as written: the TCP speed verify timed, a = 5 v."""
     sp_ = m.instruction.speed
     if m.path_length < 1e-6:
         if m.path_angle > 1e-9:
@@ -90,7 +95,7 @@ def tcp_speed(m: SolvedMotion) -> str:
         v = float(sp_.tcp)
     else:
         v = m.path_length / max(m.path_length / sp_.tcp, m.path_angle / sp_.orientation)
-    return f"a={num(ACCEL_RATE * v)}, v={num(v)}"
+    return _av(v)
 
 
 def tcp_in_base(program: ir.Program, target: ir.Target) -> np.ndarray:

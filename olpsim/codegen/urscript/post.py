@@ -28,28 +28,39 @@ Decisions (sources and reasons in docs/urscript.md):
 - Blends: ``r=`` the verified corner radius; none into or out of a ``movec`` (:meth:`zone_model`:
   the controller raises circular-blend errors there, docs/urscript.md §4).
 - A wait for an input with a time-out is refused (not modelled in URScript here).
-- Digital I/O: the controller's standard outputs and inputs 0..7.
+- Digital I/O: the controller's standard outputs and inputs 0..7 (:meth:`UrScriptPost.check_cell`
+  refuses others in cell.toml); ``sleep`` with 3 decimals (a dwell below 1 ms is refused there).
+- No configuration data: a URScript position states none (:meth:`UrScriptPost.config_of` is None).
+
+The read-back (:mod:`olpsim.codegen.roundtrip`) reads the file with the language's one reader
+(:mod:`.reader`) and compares every field the post writes (:meth:`UrScriptPost.statement`:
+``a=``, ``v=``, ``r=``; joints, poses, the TCP, outputs, waits, sleeps, loops unrolled); the
+``def``/``end`` wrapper and the header are the file rules (:meth:`UrScriptPost.check_files`).
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ... import conventions as cv
+from ...errors import InputError
 from ...plan import ir
 from ...plan.blend import ZoneModel
-from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt
+from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
 from ..job import Job
-from ..model import DEFAULT_READ
+from ..model import DEFAULT_READ, FrameData, ProgramFile, ProgramReadError, ReadOptions, ToolData, Where
 from .motion import joint_speed, lead_speed, num, predecessors, tcp_in_base, tcp_speed
-from .read import UrProgram, read_urscript
+from .reader import BASE, SET_TCP, read_urscript
 
 if TYPE_CHECKING:
     from ...ik.program import Branch, SolvedMotion, SolvedProgram
     from ...robot.spec import RobotSpec
+    from ...scene.config import CellConfig
+    from ..roundtrip import Difference
 
 EOL = "\n"
 INDENT = "  "
@@ -57,6 +68,8 @@ INDENT = "  "
 DECIMALS = 7
 #: The header comment lines (after ``def``) in which :data:`GENERATED_MARK` counts.
 HEADER_LINES = 6
+#: The line of the post's ``set_tcp``: after ``def`` and the three header comments (:meth:`UrScriptPost.finish`).
+SET_TCP_LINE = 5
 CYCLE = "cycle"
 #: The controller's standard digital outputs and inputs (URScript manual: n 0..7).
 STANDARD_IO = range(0, 8)
@@ -94,35 +107,93 @@ class UrScriptPost(PostProcessor):
     language = "urscript"
     extension = ".script"
     reads = (".script",)
-
-    def config_of(self, spec, joints, branch):
-        return None
-
-    def read_program(self, files, options=DEFAULT_READ):
-        from .reader import read_urscript as read_program_ur
-
-        (name, text), = files.items()
-        return read_program_ur(text, name)
+    wait_resolution_s = 0.001  # sleep(t) is written with 3 decimals
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:
         return [program_name(program_name_) + ".script"]
 
-    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-        """None: a UR program states joints (``movej``), never configuration data."""
-        return {}
+    def config_of(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+        """None: a UR program states joints (``movej``) or poses, never configuration data."""
+        return None
 
     def is_generated(self, text: str) -> bool:
         lines = [s.strip() for s in text.splitlines()[:HEADER_LINES + 1]]
         return any(s.startswith("#") and GENERATED_MARK in s for s in lines)
 
-    def read(self, text: str) -> UrProgram:
-        return read_urscript(text)
+    def check_cell(self, config: CellConfig) -> None:
+        """Also refuses digital I/O other than the controller's standard 0..7."""
+        super().check_cell(config)
+        for op in config.operations:
+            for key, n in (("do", op.do), ("wait_di", op.wait_di)):
+                if n is not None and n not in STANDARD_IO:
+                    raise InputError(f"{config.key(f'operations.{op.letter}.{key}')}: {n}: a URScript program "
+                                     "sets and reads the controller's standard digital I/O, 0..7")
 
-    def compare(self, job: Job, files: dict[str, str]) -> list[str]:
-        from .compare import compare_files
+    # -- the reader and what the file states ---------------------------------------------
+    def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:
+        if len(files) != 1:
+            raise ProgramReadError(f"a URScript program is one .script file, got {len(files)}: "
+                                   f"{', '.join(sorted(files))}")
+        (name, text), = files.items()
+        return read_urscript(text, name, options.max_steps)
 
-        return compare_files(self, job, files)
+    def written_kind(self, ins: ir.Motion) -> str:
+        """Every joint move, home or to a Cartesian target, is ``movej`` of the verified joints."""
+        return "MoveAbsJ" if isinstance(ins, ir.MoveJ) else type(ins).__name__
+
+    def checks_config(self, kind: str) -> bool:
+        """Never: a URScript move states no configuration."""
+        return False
+
+    def starts(self, job: Job) -> dict[int, list[np.ndarray]]:
+        """:func:`.motion.predecessors` of the job's solved program (kept for the job last asked of)."""
+        held = getattr(self, "_starts", None)
+        if held is None or held[0] is not job.solved:
+            held = (job.solved, predecessors(job.solved))
+            self._starts = held
+        return held[1]
+
+    def statement(self, job: Job, m: SolvedMotion) -> dict[str, object]:
+        """``movej``: ``v=`` the leading axis's speed (``joint_speed``); ``movel``/``movec``: the TCP
+        speed (``tcp``); ``a=`` (``acceleration``), ``r=`` (``zone``; a ``movec``'s ``r=0`` and no
+        ``r=``: none); rounded as written."""
+        ins = m.instruction
+        if isinstance(ins, ir.MoveJ):
+            a, v = joint_speed(job.spec, m, self.starts(job).get(m.number))
+            out: dict[str, object] = {"joint_speed": v}
+        else:
+            a, v = tcp_speed(m)
+            out = {"tcp": v}
+        out.update(acceleration=a, zone=None if ins.zone.fine else float(num(ins.zone.radius)), speed_data=(),
+                   zone_data=())
+        return out
+
+    def tool_statement(self, job: Job) -> ToolData:
+        """The TCP of the header's ``set_tcp``; no load (the installation's payload)."""
+        return ToolData(SET_TCP.format(n=SET_TCP_LINE), job.tool.T_F_T)
+
+    def frame_statements(self, job: Job) -> dict[str, FrameData]:
+        """Every frame is baked into the targets: each is the controller's Base."""
+        used = {t.frame for m in job.solved.motions for t in targets_of(m.instruction)}
+        return {f: FrameData(BASE, np.eye(4)) for f in sorted(used)}
+
+    def check_files(self, job: Job, files: Mapping[str, str]) -> list[Difference]:
+        """The wrapper ``def <name>():`` (the file's name) ... ``end`` and nothing after it, the
+        header's :data:`GENERATED_MARK`, LF line endings (docs/urscript.md §1)."""
+        from ..roundtrip import Difference
+
+        out: list[Difference] = []
+        for name, text in files.items():
+            first, tail = f"def {name.rsplit('.', 1)[0]}():", text.rstrip(EOL).rsplit(EOL, 1)[-1]
+            broken = [(1, first, text.split(EOL, 1)[0]),
+                      (2, f"# {GENERATED_MARK} in the header", None if self.is_generated(text) else "no such comment"),
+                      (text.rstrip(EOL).count(EOL) + 1, "end, the last line",
+                       None if text.endswith(EOL + "end" + EOL) else tail),
+                      (text[:text.find("\r")].count(EOL) + 1, "LF line endings", "a CR" if "\r" in text else None)]
+            out += [Difference("file", None, Where(name, line), want, got)
+                    for line, want, got in broken if got is not None and got != want]
+        return out
 
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel:
         return ZoneModel(None, into_arcs=False, why=ZONE_WHY, out_of_arcs=False)
@@ -153,7 +224,6 @@ class UrScriptPost(PostProcessor):
         self.code: list[str] = []
         self.depth = 1
         self.last_source: tuple[str, str] | None = None
-        self.starts = predecessors(job.solved)
 
     def emit(self, line: str) -> None:
         self.code.append(INDENT * self.depth + line)
@@ -164,11 +234,11 @@ class UrScriptPost(PostProcessor):
         return "" if z.fine else f", r={num(z.radius)}"
 
     def joint_speed(self, m: SolvedMotion) -> str:
-        return joint_speed(self.job.spec, m, self.starts.get(m.number))
+        return _av(*joint_speed(self.job.spec, m, self.starts(self.job).get(m.number)))
 
     @staticmethod
     def tcp_speed(m: SolvedMotion) -> str:
-        return tcp_speed(m)
+        return _av(*tcp_speed(m))
 
     def tcp_in_base(self, target: ir.Target) -> np.ndarray:
         return tcp_in_base(self.job.program, target)
@@ -243,7 +313,12 @@ class UrScriptPost(PostProcessor):
             f"set_tcp({pose_lit(job.tool.T_F_T)})",
         ]
         lines = [f"def {self.name}():", *(INDENT + s for s in head), *self.code, "end"]
+        assert lines[SET_TCP_LINE - 1].strip().startswith("set_tcp(")  # the line tool_statement names
         return {f"{self.name}.script": EOL.join(lines) + EOL}
+
+
+def _av(a: float, v: float) -> str:
+    return f"a={num(a)}, v={num(v)}"
 
 
 def _ascii(text: str) -> str:

@@ -1,4 +1,12 @@
-"""Reading a Universal Robots URScript program (``.script``) for verification.
+"""The URScript reader: a Universal Robots program (``.script``) executed into the neutral model.
+
+The one reader of the language (:meth:`olpsim.codegen.urscript.post.UrScriptPost.read_program`):
+``emit``'s read-back and ``olpsim verify --program`` both use it. It hands on every value the post
+writes: ``movej`` joints, ``movel``/``movec`` poses, ``a=`` (:attr:`~olpsim.codegen.model.Move.acceleration`),
+``v=`` (``joint_speed`` of a ``movej``, ``tcp`` of the others), ``r=`` (``zone``), the TCP of
+``set_tcp`` (the tool ``set_tcp (line n)``; none: the installation's TCP, tool number 0), outputs,
+waits for inputs and sleeps, and the loops unrolled. URScript states no configuration
+(``Pose.config`` None) and the controller checks none (``check_config`` False).
 
 docs/verify_program.md §URScript lists the subset exactly: one ``def name():`` … ``end`` (the body
 indented, ``#`` comments; a call ``name()`` of it after ``end`` is allowed, as RoboDK writes);
@@ -9,7 +17,8 @@ get_standard_digital_in(n): sync() end``; ``[local|global] name = expression`` o
 poses ``p[...]``, joint lists ``[...]``, ``pose_trans(a, b)``, ``d2r(x)``, ``+ - * /``; and
 ``while`` loops whose condition the reader can evaluate (constant bounds), unrolled.
 
-Executed like the other readers (at most :data:`olpsim.program.limits.MAX_STEPS` steps), every step
+Executed like the other readers (at most ``max_steps`` steps, :data:`olpsim.codegen.model.MAX_STEPS` by
+default), every step
 with its file line. Targets are in the controller's Base frame (the robot's ``[vendor_base]``,
 docs/urscript.md §3); units metres, radians, seconds. Refused naming the line: every other function
 or statement (``if``, ``thread``, other ``def``\\ s, strings, ``t=`` > 0, ``mode=1``, a blend into or
@@ -37,6 +46,11 @@ PARAMS = {"movej": ("a", "v", "t", "r"), "movel": ("a", "v", "t", "r"), "movec":
 #: verify's trapezoid reaches full speed in 0.2 s (olpsim.verify.trajectory.ACCEL_RATE): a = 5 v.
 ACCEL_RATE = 5.0
 STANDARD_IO = range(0, 8)
+#: The frame every pose is in: the controller's Base (docs/urscript.md §3).
+BASE = "base"
+#: The reader's name of the TCP ``set_tcp`` on line ``n`` sets (without one: the installation's).
+SET_TCP = "set_tcp (line {n})"
+INSTALLATION_TCP = "installation TCP"
 #: The statements that are calls.
 CALLS = ("movej", "movel", "movec", "set_tcp", "set_standard_digital_out", "sleep", "sync")
 MAX_DEPTH = 40
@@ -306,12 +320,13 @@ def _blocks(lines: list[tuple[int, str]], k: int, file: str, depth: int = 0) -> 
 
 
 class _Run:
-    def __init__(self, file: str):
+    def __init__(self, file: str, max_steps: int = limits.MAX_STEPS):
         self.file = file
+        self.max_steps = max_steps
         self.env: dict = {}
         self.steps: list[Step] = []
         self.tools: dict[str, np.ndarray | None] = {}
-        self.tool = "installation TCP"
+        self.tool = INSTALLATION_TCP
         self.notes: list[str] = []
         self.accel_noted = False
         self.executed = 0
@@ -322,7 +337,7 @@ class _Run:
     def block(self, body: list) -> None:
         for node in body:
             self.executed += 1
-            if self.executed > 10 * limits.MAX_STEPS or len(self.steps) > limits.MAX_STEPS:
+            if self.executed > 10 * self.max_steps or len(self.steps) > self.max_steps:
                 raise self.err(node[0], "the program runs too long for the reader to unroll its loops")
             try:
                 if len(node) == 3:
@@ -354,7 +369,7 @@ class _Run:
             if not isinstance(c, bool):
                 raise _Err("a while condition that is not a comparison")
             self.executed += 1
-            if self.executed > 10 * limits.MAX_STEPS:
+            if self.executed > 10 * self.max_steps:
                 raise _Err("the program runs too long for the reader to unroll its loops")
 
     def statement(self, i: int, s: str) -> None:
@@ -396,7 +411,7 @@ class _Run:
         elif fn == "set_tcp":
             if len(pos) != 1 or kw or not isinstance(pos[0], _PoseV):
                 raise _Err("set_tcp(pose)")
-            self.tool = f"set_tcp (line {at.line})"
+            self.tool = SET_TCP.format(n=at.line)
             self.tools[self.tool] = np.asarray(pos[0].T)
         elif fn == "set_standard_digital_out":
             if len(pos) != 2 or kw or not isinstance(pos[1], bool):
@@ -447,12 +462,12 @@ class _Run:
             self.accel_noted = True
             self.notes.append(f"{at}: {fn} a={a:g}: verify times every move on its own profile (full speed in "
                               "0.2 s, a = 5 v); the program's accelerations are not modelled")
-        common: dict[str, Any] = dict(tool=self.tool, frame="base", zone=zone)
+        common: dict[str, Any] = dict(tool=self.tool, frame=BASE, zone=zone, acceleration=a, check_config=False)
         self.tools.setdefault(self.tool, None)
         if fn == "movej":
             q = targets[0]
             if isinstance(q, _JointsV):
-                self.steps.append(Move(at, "MoveAbsJ", joints=q.q, check_config=False, joint_speed=v, **common))
+                self.steps.append(Move(at, "MoveAbsJ", joints=q.q, joint_speed=v, **common))
             elif isinstance(q, _PoseV):
                 note = (f"{at}: movej to a pose: the controller solves it nearest the joints it stands at; "
                         "verified in the solution nearest the previous joints")
@@ -475,22 +490,34 @@ class _Run:
         return Pose(v.T, None, v.name, v.declared)
 
 
-def read_urscript(text: str, file: str = "prog.script") -> ProgramFile:
-    """The steps the program runs (see the module docstring)."""
+def _program_name(file: str, i: int, first: str) -> str:
+    """The name of the program's ``def name():`` on its first line; refused naming what stands there."""
+    m = re.fullmatch(rf"def\s+({NAME})\s*\(\s*\)\s*:", first)
+    if m:
+        return m.group(1)
+    with_params = re.fullmatch(rf"def\s+({NAME})\s*\((.*)\)\s*:", first)
+    if with_params:
+        met = f"def {with_params.group(1)}({with_params.group(2).strip()[:30]}): a def with parameters"
+    elif re.match(r"def\b", first):
+        met = f"{first[:40]!r}: a def olpsim cannot read"
+    else:
+        met = f"{first[:40]!r} before any def"
+    raise ProgramReadError(f"{file}:{i}: {met}; a URScript program olpsim reads is one def name(): without "
+                           "parameters")
+
+
+def read_urscript(text: str, file: str = "prog.script", max_steps: int = limits.MAX_STEPS) -> ProgramFile:
+    """The steps the program runs (see the module docstring), at most ``max_steps`` of them."""
     lines = _lines(text)
     if not lines:
         raise ProgramReadError(f"{file}:1: no def name(): in the file")
-    i, first = lines[0]
-    m = re.fullmatch(rf"def\s+({NAME})\s*\(\s*\)\s*:", first)
-    if not m:
-        raise ProgramReadError(f"{file}:{i}: a URScript program starts with def name():")
-    name = m.group(1)
+    name = _program_name(file, *lines[0])
     body, k = _blocks(lines, 1, file)
     for j, s in lines[k:]:
         if not re.fullmatch(rf"{re.escape(name)}\s*\(\s*\)", s) or j != lines[-1][0]:
             raise ProgramReadError(f"{file}:{j}: {s[:40]!r} after the program's end (only a call {name}() is read)")
-    run = _Run(file)
+    run = _Run(file, max_steps)
     run.block(body)
-    return ProgramFile(name, "urscript", file, tuple(ToolData(k, T, number=0 if T is None else None) for k, T in run.tools.items()),
-                       (FrameData("base", np.eye(4)),), tuple(run.steps),
+    tools = tuple(ToolData(k, T, number=0 if T is None else None) for k, T in run.tools.items())
+    return ProgramFile(name, "urscript", file, tools, (FrameData(BASE, np.eye(4)),), tuple(run.steps),
                        notes=tuple(run.notes))

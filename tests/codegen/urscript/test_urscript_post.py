@@ -1,5 +1,6 @@
-"""URScript (issue 19): the rotation vector at 180 deg, the ``.script`` post on the bundled UR5e cell,
-its reader and the round trip, the zone model around movec, and what the post refuses."""
+"""URScript (issue 19): the rotation vector at 180 deg, the ``.script`` post on the bundled UR5e cell
+and its read-back, the zone model around movec, what the post refuses (in the job and in cell.toml).
+Every field edited: test_urscript_fields.py; the reader's own subset: test_urscript_reader.py."""
 
 from __future__ import annotations
 
@@ -15,14 +16,17 @@ from olpsim import conventions as cv
 from olpsim import spatial as sp
 from olpsim.cli import main
 from olpsim.codegen import CodegenError, job_from_report, post_for, render
+from olpsim.codegen.model import Move
+from olpsim.codegen.roundtrip import expected_steps
 from olpsim.codegen.urscript.post import program_name
 from olpsim.errors import InputError
 from olpsim.pipeline import check
 from olpsim.plan import ir
 from olpsim.plan.blend import apply_zones
 from olpsim.scene import load_cell
+from olpsim.scene.config import config_from_dict
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 CELL = ROOT / "examples" / "ur5e_cell"
 GOLDEN = ROOT / "tests" / "golden" / "ur5e_cell.script"
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}
@@ -99,45 +103,41 @@ def test_emit_matches_the_golden_file_and_compares_clean(job):
     assert "movej(p[" not in text  # joint moves are never poses
 
 
+def _read(job) -> list[Move]:
+    (name, text), = render(job).items()
+    return post_for("urscript").read_program({name: text}).moves
+
+
 def test_every_movej_states_the_verified_joints(job):
-    prog = post_for("urscript").read(render(job)["ur5e_cell.script"])
-    qs = [np.asarray(s.args["q"]) for s in prog.statements if s.op == "MOVEJ"]
-    want = [m.joints for m in job.solved.motions if isinstance(m.instruction, ir.MoveJ)]
-    # the loop body is written once; solved motions list it once too
-    assert len(qs) == len(want)
-    for a, b in zip(qs, want, strict=True):
-        assert np.abs(a - b).max() < 1e-7
+    got = [m for m in _read(job) if m.kind == "MoveAbsJ"]
+    solved = {m.number: m for m in job.solved.motions}
+    want = [solved[i.n] for i in expected_steps(job.program.instructions) if isinstance(i, ir.MoveJ)]
+    # the loop is unrolled by the reader and by the plan's steps alike: home, 2 cycles of 5, home
+    assert len(got) == len(want) == 12
+    for a, b in zip(got, want, strict=True):
+        assert np.abs(np.asarray(a.joints) - b.joints).max() < 1e-7
+        assert a.check_config is False and a.target is None
 
 
 def test_the_blends_are_the_verified_zones_and_none_touches_a_movec(job):
-    text = render(job)["ur5e_cell.script"]
-    prog = post_for("urscript").read(text)
-    st_ = [s for s in prog.statements if s.op in ("MOVEJ", "MOVEL", "MOVEC")]
-    for k, s in enumerate(st_):
-        if s.op == "MOVEC":
-            assert s.args["r"] == 0.0 and s.args["mode"] == 0.0
-            assert "r" not in st_[k - 1].args  # nothing blends into it
-    assert any("r" in s.args and s.args["r"] == pytest.approx(0.005) for s in st_)
+    moves = _read(job)
+    arcs = [k for k, m in enumerate(moves) if m.kind == "MoveC"]
+    assert len(arcs) == 2
+    for k in arcs:
+        assert moves[k].zone is None and moves[k - 1].zone is None  # nothing blends into it or out of it
+    assert any(m.zone == pytest.approx(0.005) for m in moves)
 
 
-@pytest.mark.parametrize("edit, finding", [
-    (lambda t: t.replace("-1.3723978", "-1.3733978", 1), "joints"),
-    (lambda t: t.replace("p[-0.4000000, 0.2200000, 0.0100000", "p[-0.4000000, 0.2210000, 0.0100000", 1),
-     "from the verified pose"),
-    (lambda t: t.replace(", r=0.005)", ", r=0.008)", 1), "where the verified plan has"),
-    (lambda t: t.replace("set_standard_digital_out(1, True)", "set_standard_digital_out(2, True)", 1), "sets DO1"),
-    (lambda t: t.replace("while cycle < 2:", "while cycle < 3:"), "loop of 2"),
-    (lambda t: t.replace("sleep(0.500)", "sleep(0.700)", 1), "waits 0.5"),
-    (lambda t: t.replace("set_tcp(p[0.0000000, 0.0000000, 0.1100000", "set_tcp(p[0.0000000, 0.0000000, 0.1200000"),
-     "set_tcp"),
-])
-def test_compare_finds_each_edit(job, edit, finding):
-    files = render(job)
-    (name, text), = files.items()
-    edited = edit(text)
-    assert edited != text
-    diffs = post_for("urscript").compare(job, {name: edited})
-    assert diffs and any(finding in d for d in diffs), diffs
+def test_the_statement_is_what_the_file_says(job):
+    """The post states each motion's a=, v=, r= as written (6 decimals), and the file says them."""
+    post = post_for("urscript")
+    solved = {m.number: m for m in job.solved.motions}
+    plan = [solved[i.n] for i in expected_steps(job.program.instructions) if isinstance(i, ir.MOTIONS)]
+    for m, got in zip(plan, _read(job), strict=True):
+        stated = post.statement(job, m)
+        speed = "joint_speed" if isinstance(m.instruction, ir.MoveJ) else "tcp"
+        assert stated[speed] == getattr(got, speed) and stated["acceleration"] == got.acceleration
+        assert stated["zone"] == got.zone and round(stated["acceleration"] / stated[speed], 4) == 5.0
 
 
 def test_the_other_rotation_vector_of_a_half_turn_compares_clean(job):
@@ -148,29 +148,8 @@ def test_the_other_rotation_vector_of_a_half_turn_compares_clean(job):
     assert post_for("urscript").compare(job, {name: flipped}) == []
 
 
-@pytest.mark.parametrize("text, where", [
-    ("movej([0,0,0,0,0,0])\n", "line 1"),
-    ("def a():\n  movej(p[0,0,0,0,0,0], a=1, v=1)\nend\n", "line 2"),
-    ("def a():\n  popup(\"x\")\nend\n", "line 2"),
-    ("def a():\n  sleep(1)\n", "no end"),
-    ("def a():\n  while cycle < 2:\n  end\nend\n", "line 2"),
-    ("def a():\nend\nmovej([0,0,0,0,0,0])\n", "line 3"),
-    ("def a():\n  while not get_standard_digital_in(1):\n    sleep(1)\n  end\nend\n", "line 3"),
-])
-def test_reader_names_the_line_outside_the_subset(text, where):
-    with pytest.raises(InputError, match=where):
-        post_for("urscript").read(text)
-
-
-def test_reader_reads_loops_and_waits():
-    prog = post_for("urscript").read(
-        "def a():\n  cycle = 0\n  while cycle < 2:\n    while get_standard_digital_in(3):\n      sync()\n"
-        "    end\n    cycle = cycle + 1\n  end\nend\n")
-    assert [s.op for s in prog.statements] == ["LOOP", "WAIT_IN", "ENDLOOP"]
-    assert prog.statements[1].args == {"signal": 3, "value": False}
-
-
 def test_outputs_beyond_the_standard_ones_and_timed_waits_are_refused(job):
+    """A job from elsewhere (cell.toml's are refused before: test_cell_toml_refuses_what_urscript_cannot_state)."""
     def swap(ins):
         if isinstance(ins, ir.Loop):
             return dataclasses.replace(ins, body=tuple(swap(i) for i in ins.body))
@@ -223,36 +202,6 @@ def test_cli_emit_with_robot_and_lang(tmp_path, monkeypatch, capsys):
     assert (out / "ur5e_cell.script").read_bytes() == GOLDEN.read_bytes()
 
 
-_GOLDEN_LINES = GOLDEN.read_text(encoding="ascii").splitlines() if GOLDEN.is_file() else ["def a():", "end"]
-
-
-@settings(max_examples=300, deadline=None)
-@given(st.lists(st.tuples(st.integers(0, len(_GOLDEN_LINES) - 1),
-                          st.sampled_from(["drop", "dup", "cut", "junk", "swap"]), st.integers(0, 200)),
-                max_size=4))
-def test_reader_on_mutated_programs_reads_or_names_a_line(edits):
-    lines = list(_GOLDEN_LINES)
-    for i, op, k in edits:
-        i = min(i, len(lines) - 1)
-        if not lines:
-            break
-        if op == "drop":
-            del lines[i]
-        elif op == "dup":
-            lines.insert(i, lines[i])
-        elif op == "cut":
-            lines[i] = lines[i][: k % (len(lines[i]) + 1)]
-        elif op == "junk":
-            lines[i] = lines[i][:k % (len(lines[i]) + 1)] + "(]=:#" + lines[i][k % (len(lines[i]) + 1):]
-        else:
-            j = k % len(lines)
-            lines[i], lines[j] = lines[j], lines[i]
-    try:
-        post_for("urscript").read("\n".join(lines) + "\n")
-    except InputError as e:
-        assert str(e).startswith("line ")
-
-
 def test_movej_speed_is_the_leading_axis_speed_verify_timed():
     """On the UR10e (base and shoulder 120 deg/s, wrist 180 deg/s) the leading axis of a joint move
     runs, in verify's trajectory, at what the post writes as movej's v (and never faster)."""
@@ -289,3 +238,54 @@ def test_movej_speed_is_the_leading_axis_speed_verify_timed():
     v = [lead_speed(spec, 50.0, starts[m.number][0], m.joints) for m in solved.motions[1:]]
     assert v[0] == pytest.approx(0.5 * np.radians(180)) and v[1] == pytest.approx(0.5 * np.radians(120))
     assert v[2] == pytest.approx(0.5 * np.radians(150))  # 50 deg of wrist 3 in the time of 40 deg of axis 1
+
+
+def test_nested_loops_read_back_clean_and_a_changed_inner_count_is_seen(job):
+    """The post writes nested cycles with cycle2; the reader unrolls them as the plan's steps are."""
+    home, loop, *rest = job.program.instructions
+    assert isinstance(loop, ir.Loop) and loop.count == 2
+    nested = dataclasses.replace(job.program, instructions=(home, ir.Loop(2, (ir.Loop(3, loop.body),)), *rest))
+    deep = dataclasses.replace(job, solved=dataclasses.replace(job.solved, program=nested))
+    files = render(deep)
+    (name, text), = files.items()
+    assert "    cycle2 = 0\n    while cycle2 < 3:" in text
+    post = post_for("urscript")
+    assert post.compare(deep, files) == []
+    moves = post.read_program(files).moves
+    assert len(moves) == 2 + 2 * 3 * (len(_read(job)) - 2) // 2
+    diffs = post.compare(deep, {name: text.replace("while cycle2 < 3:", "while cycle2 < 2:")})
+    assert diffs[-1].code == "missing"  # a third of the inner cycles short; the steps after it shift too
+    assert post.compare(job, files)[-1].code == "extra"  # the files of the nested job are not the plain job's
+
+
+def _config(**op):
+    return config_from_dict({"robot": "ur5e", "program": {"languages": ["urscript"]},
+                             "operations": {"A": {"kind": "grasp", "do": 1, "value": True, "wait_s": 0.5, **op}}})
+
+
+@pytest.mark.parametrize(("op", "key", "what"), [
+    ({"wait_s": 0.0004}, "operations.A.wait_s", "0.0004 s would be written as no wait"),
+    ({"do": 8}, "operations.A.do", "8: a URScript program sets and reads the controller's standard digital I/O"),
+    ({"wait_di": 12}, "operations.A.wait_di", "12: a URScript"),
+])
+def test_cell_toml_refuses_what_urscript_cannot_state(op, key, what):
+    post = post_for("urscript")
+    post.check_cell(_config())  # the same operation within the controller's range is taken
+    with pytest.raises(InputError, match=f"^cell.toml: {key}: {what}"):
+        post.check_cell(_config(**op))
+    assert post.stated_time(0.0015) == 0.002 and post.wait_resolution_s == 0.001
+
+
+def test_a_controller_key_of_another_language_is_refused():
+    pl_mm = [5, 10, 20, 30, 40, 50, 60, 70]
+    cfg = config_from_dict({"robot": "ur5e", "program": {"languages": ["urscript"], "pl_mm": pl_mm}})
+    with pytest.raises(InputError, match="a urscript controller has no pl_mm"):
+        post_for("urscript").check_cell(cfg)
+
+
+def test_urscript_states_no_configuration(job):
+    post = post_for("urscript")
+    m = job.solved.motions[1]
+    assert post.config_of(job.spec, m.joints, m.branch) is None
+    assert post.configuration(job.spec, m.joints, m.branch) == {}
+    assert post.written_kind(m.instruction) == "MoveAbsJ" and not post.checks_config("MoveL")

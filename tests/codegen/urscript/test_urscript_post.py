@@ -148,30 +148,28 @@ def test_the_other_rotation_vector_of_a_half_turn_compares_clean(job):
     assert post_for("urscript").compare(job, {name: flipped}) == []
 
 
+def _with_program(job, instructions):
+    """The job with the plan's instructions replaced (a job from elsewhere than the plan stage)."""
+    prog = dataclasses.replace(job.program, instructions=tuple(instructions))
+    return dataclasses.replace(job, solved=dataclasses.replace(job.solved, program=prog))
+
+
+def _edited(job, kind, **changes):
+    """The job with every instruction of ``kind``, inside loops too, changed."""
+    def edit(ins):
+        if isinstance(ins, ir.Loop):
+            return dataclasses.replace(ins, body=tuple(edit(i) for i in ins.body))
+        return dataclasses.replace(ins, **changes) if isinstance(ins, kind) else ins
+
+    return _with_program(job, (edit(i) for i in job.program.instructions))
+
+
 def test_outputs_beyond_the_standard_ones_and_timed_waits_are_refused(job):
     """A job from elsewhere (cell.toml's are refused before: test_cell_toml_refuses_what_urscript_cannot_state)."""
-    def swap(ins):
-        if isinstance(ins, ir.Loop):
-            return dataclasses.replace(ins, body=tuple(swap(i) for i in ins.body))
-        if isinstance(ins, ir.SetDO):
-            return dataclasses.replace(ins, signal=9)
-        return ins
-
-    prog = dataclasses.replace(job.program, instructions=tuple(swap(i) for i in job.program.instructions))
-    bad = dataclasses.replace(job, solved=dataclasses.replace(job.solved, program=prog))
     with pytest.raises(CodegenError, match="standard outputs are 0..7"):
-        render(bad)
-
-    def timed(ins):
-        if isinstance(ins, ir.Loop):
-            return dataclasses.replace(ins, body=tuple(timed(i) for i in ins.body))
-        if isinstance(ins, ir.WaitDI):
-            return dataclasses.replace(ins, timeout=2.0)
-        return ins
-
-    prog = dataclasses.replace(job.program, instructions=tuple(timed(i) for i in job.program.instructions))
+        render(_edited(job, ir.SetDO, signal=9))
     with pytest.raises(CodegenError, match="time-out"):
-        render(dataclasses.replace(job, solved=dataclasses.replace(job.solved, program=prog)))
+        render(_edited(job, ir.WaitDI, timeout=2.0))
 
 
 def test_zone_model_makes_corners_at_a_movec_fine():
@@ -244,8 +242,7 @@ def test_nested_loops_read_back_clean_and_a_changed_inner_count_is_seen(job):
     """The post writes nested cycles with cycle2; the reader unrolls them as the plan's steps are."""
     home, loop, *rest = job.program.instructions
     assert isinstance(loop, ir.Loop) and loop.count == 2
-    nested = dataclasses.replace(job.program, instructions=(home, ir.Loop(2, (ir.Loop(3, loop.body),)), *rest))
-    deep = dataclasses.replace(job, solved=dataclasses.replace(job.solved, program=nested))
+    deep = _with_program(job, (home, ir.Loop(2, (ir.Loop(3, loop.body),)), *rest))
     files = render(deep)
     (name, text), = files.items()
     assert "    cycle2 = 0\n    while cycle2 < 3:" in text

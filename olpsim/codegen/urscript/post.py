@@ -282,7 +282,7 @@ class UrScriptPost(PostProcessor):
         self.emit("end")
 
     def wait(self, ins: ir.Wait) -> None:
-        self.emit(f"sleep({fmt(ins.seconds, 3)})")
+        self.emit(f"sleep({fmt(self.stated_time(ins.seconds) or 0.0, 3)})")  # as the read-back expects it
 
     def comment(self, text: str) -> None:
         self.emit(f"# {_ascii(text)}")

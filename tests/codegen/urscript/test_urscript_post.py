@@ -286,3 +286,13 @@ def test_urscript_states_no_configuration(job):
     assert post.config_of(job.spec, m.joints, m.branch) is None
     assert post.configuration(job.spec, m.joints, m.branch) == {}
     assert post.written_kind(m.instruction) == "MoveAbsJ" and not post.checks_config("MoveL")
+
+
+@pytest.mark.parametrize("seconds", [0.0015, 0.0025, 1.0005, 0.001])
+def test_a_dwell_is_written_as_the_read_back_states_it(job, seconds):
+    timed = _edited(job, ir.Wait, seconds=seconds)
+    files = render(timed)
+    post = post_for("urscript")
+    assert post.compare(timed, files) == []
+    (name, text), = files.items()
+    assert f"sleep({post.stated_time(seconds):.3f})" in text

@@ -141,6 +141,16 @@ def test_the_emitted_program_reads_back_clean_and_emit_refuses_an_edit():
     assert "the program says (0, -84.2704" in str(d)
 
 
+def test_emit_refuses_a_program_whose_read_back_differs(monkeypatch):
+    from olpsim.codegen.urscript.post import UrScriptPost
+
+    cell, report, files = emitted(EXAMPLE)
+    edited = apply(files, FIELDS[[e.name for e in FIELDS].index("movel v")])
+    monkeypatch.setattr(UrScriptPost, "render", lambda self, job: dict(edited))
+    with pytest.raises(pipeline.EmitMismatch, match=r"ur5e_cell\.script:13: tcp of #\d+: the program says 0\.25"):
+        pipeline.emit(report, cell)
+
+
 @pytest.mark.parametrize(("edit", "line", "what"), [
     (FIELDS[[e.name for e in FIELDS].index("movec blend")], 51, "a blend out of a movec"),
     (FIELDS[[e.name for e in FIELDS].index("movec mode")], 51, "mode=1"),

@@ -118,6 +118,8 @@ FIELDS = [
          lambda p: len([m for m in p.moves if m.at.line == 13]) == 1),
     Edit("loop start", ".script", "cycle = 0", "cycle = 1", "missing",
          lambda p: len([m for m in p.moves if m.at.line == 13]) == 1),
+    Edit("loop step", ".script", "cycle = cycle + 1", "cycle = cycle + 2", "missing",
+         lambda p: len([m for m in p.moves if m.at.line == 13]) == 1),
     Edit("a step more", ".script", "    sleep(0.500)\n", "    sleep(0.500)\n    set_standard_digital_out(3, True)\n",
          "step", lambda p: _of(p, SetOut)[1].signal == 3),
     Edit("def name", ".script", "def ur5e_cell():", "def other():", "file", lambda p: p.name == "other"),

@@ -193,7 +193,7 @@ class _Parser:
             vals.append(self.expr())
         self.take("]")
         if len(vals) != 6 or not all(_isnum(v) for v in vals):
-            raise _Err("a pose or joint list is six numbers")
+            raise _Err(f"[{', '.join(_kind(v) for v in vals)[:60]}]: a pose or joint list is six numbers")
         return [float(v) for v in vals]
 
     def _atom(self):
@@ -245,6 +245,22 @@ class _Parser:
                 self.take(",")
         self.take(")")
         return out
+
+
+def _kind(v) -> str:
+    """A value as a refusal names what it met."""
+    if isinstance(v, _PoseV):
+        return "a pose"
+    if isinstance(v, _JointsV):
+        return "a joint list"
+    if isinstance(v, _InputV):
+        return "an input"
+    return f"{v:g}" if _isnum(v) else str(v)
+
+
+def _call(fn: str, pos: list, kw: dict) -> str:
+    """A call as met: ``set_tcp(a joint list)``."""
+    return f"{fn}({', '.join([*(_kind(v) for v in pos), *(f'{k}=' for k in kw)])})"
 
 
 def _isnum(v) -> bool:
@@ -410,16 +426,16 @@ class _Run:
             self.move(at, fn, pos, kw)
         elif fn == "set_tcp":
             if len(pos) != 1 or kw or not isinstance(pos[0], _PoseV):
-                raise _Err("set_tcp(pose)")
+                raise _Err(f"{_call(fn, pos, kw)}: set_tcp(pose) is what olpsim reads")
             self.tool = SET_TCP.format(n=at.line)
             self.tools[self.tool] = np.asarray(pos[0].T)
         elif fn == "set_standard_digital_out":
             if len(pos) != 2 or kw or not isinstance(pos[1], bool):
-                raise _Err("set_standard_digital_out(n, True|False)")
+                raise _Err(f"{_call(fn, pos, kw)}: set_standard_digital_out(n, True|False) is what olpsim reads")
             self.steps.append(SetOut(at, _io(pos[0]), pos[1]))
         elif fn == "sleep":
             if len(pos) != 1 or kw or not _isnum(pos[0]) or not 0 <= pos[0] < 1e6:
-                raise _Err("sleep(t) of a time 0..1e6 s")
+                raise _Err(f"{_call(fn, pos, kw)}: sleep(t) of a time 0..1e6 s is what olpsim reads")
             self.steps.append(Dwell(at, float(pos[0])))
         elif fn == "sync":
             if args:
@@ -475,10 +491,12 @@ class _Run:
                     self.notes.append(note)
                 self.steps.append(Move(at, "MoveJ", target=self.pose(q), joint_speed=v, **common))
             else:
-                raise _Err("movej(q) of a joint list or a pose")
+                raise _Err(f"movej() of {_kind(q)}: movej(q) of a joint list or a pose is what olpsim reads")
             return
         if not all(isinstance(t, _PoseV) for t in targets):
-            raise _Err(f"{fn}() to joint positions: a pose p[...] is what olpsim reads")
+            met = ", ".join(_kind(t) for t in targets)
+            raise _Err(f"{fn}() to {'joint positions' if 'a joint list' in met else met}: a pose p[...] is what "
+                       "olpsim reads")
         if fn == "movel":
             self.steps.append(Move(at, "MoveL", target=self.pose(targets[0]), tcp=v, **common))
         else:

@@ -83,3 +83,17 @@ def test_the_steps_executed_are_at_most_the_options_max_steps():
 def test_a_program_is_one_file():
     with pytest.raises(ProgramReadError, match="one .script file, got 2"):
         post_for("urscript").read_program({"a.script": "def a():\nend\n", "b.script": "def b():\nend\n"})
+
+
+@pytest.mark.parametrize(("line", "what"), [
+    (f"set_tcp({Q})", "set_tcp(a joint list): set_tcp(pose) is what olpsim reads"),
+    ("set_standard_digital_out(1, 1)", "set_standard_digital_out(1, 1): set_standard_digital_out(n, True|False)"),
+    ("sleep(True)", "sleep(True): sleep(t) of a time"),
+    ("movej(0.5)", "movej() of 0.5: movej(q) of a joint list or a pose"),
+    ("movel(2)", "movel() to 2: a pose p[...]"),
+    ("movej([0, 1, 2])", "[0, 1, 2]: a pose or joint list is six numbers"),
+])
+def test_a_call_of_the_wrong_values_names_what_it_met(line, what):
+    with pytest.raises(ProgramReadError) as e:
+        read_urscript(f"def a():\n  {line}\nend\n", "a.script")
+    assert str(e.value).startswith(f"a.script:2: {what}"), str(e.value)

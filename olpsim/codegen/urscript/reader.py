@@ -17,9 +17,8 @@ get_standard_digital_in(n): sync() end``; ``[local|global] name = expression`` o
 poses ``p[...]``, joint lists ``[...]``, ``pose_trans(a, b)``, ``d2r(x)``, ``+ - * /``; and
 ``while`` loops whose condition the reader can evaluate (constant bounds), unrolled.
 
-Executed like the other readers (at most ``max_steps`` steps, :data:`olpsim.codegen.model.MAX_STEPS` by
-default), every step
-with its file line. Targets are in the controller's Base frame (the robot's ``[vendor_base]``,
+Executed like the other readers (at most ``max_steps`` steps, :data:`olpsim.codegen.model.MAX_STEPS`
+by default), every step with its file line. Targets are in the controller's Base frame (the robot's ``[vendor_base]``,
 docs/urscript.md §3); units metres, radians, seconds. Refused naming the line: every other function
 or statement (``if``, ``thread``, other ``def``\\ s, strings, ``t=`` > 0, ``mode=1``, a blend into or
 out of a ``movec``, I/O other than the standard 0..7).

@@ -163,17 +163,17 @@ class _Parser:
         return a
 
     def _sum(self):
-        a = self._term()
-        while self.peek() in ("+", "-"):
-            op = self.take()
-            a = _arith(a, self._term(), op)
-        return a
+        return self._chain(("+", "-"), self._term)
 
     def _term(self):
-        a = self._unary()
-        while self.peek() in ("*", "/"):
+        return self._chain(("*", "/"), self._unary)
+
+    def _chain(self, ops: tuple[str, str], operand):
+        """``operand (op operand)*``, left to right, for the operators ``ops`` of one precedence."""
+        a = operand()
+        while self.peek() in ops:
             op = self.take()
-            a = _arith(a, self._unary(), op)
+            a = _arith(a, operand(), op)
         return a
 
     def _unary(self):

@@ -145,7 +145,6 @@ def test_dialect_override_from_cell_toml(tmp_path):
 
     from olpsim.codegen.inform.jbi import check_jbi
     from olpsim.errors import InputError
-    from olpsim.scene.config import config_from_dict
 
     src = Path(__file__).resolve().parents[1] / "examples" / "obstacle_path"
     cell = tmp_path / "cell"
@@ -160,10 +159,18 @@ def test_dialect_override_from_cell_toml(tmp_path):
     c0 = [ln for ln in text.split("\r\n") if ln.startswith("C00001=")][0]
     assert all(len(v.split(".")[1]) == 2 for v in c0.split("=")[1].split(",")[3:])
     check_jbi(text, dialect="NX100")
-    with pytest.raises(InputError, match="program.dialect"):
-        config_from_dict({"robot": "abb_irb120", "program": {"dialect": "NX100"}})
-    with pytest.raises(InputError, match="known: NX100"):
-        config_from_dict({"robot": "motoman_mh5", "program": {"dialect": "NX999"}})
+    # the post of the cell's language checks the key when the cell is read (PostProcessor.check_cell)
+    from olpsim import pipeline
+
+    (cell / "cell.toml").write_text(toml.replace('dialect = "NX100"', 'dialect = "NX999"'))
+    with pytest.raises(InputError, match="program.dialect.*known: NX100"):
+        pipeline.read(cell)
+    abb = tmp_path / "abb"
+    shutil.copytree(src.parent / "pick_place", abb)
+    abb_toml = (abb / "cell.toml").read_text()
+    (abb / "cell.toml").write_text(abb_toml.replace("[program]\n", '[program]\ndialect = "NX100"\n', 1))
+    with pytest.raises(InputError, match="program.dialect: a rapid controller has no dialect"):
+        pipeline.read(abb)
 
 
 def test_emit_report_dir_gets_html_and_ordinary_permissions(tmp_path):

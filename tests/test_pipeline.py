@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import subprocess
 import sys
@@ -95,14 +96,18 @@ def test_check_and_run(tmp_path):
 
 
 def test_a_read_back_that_differs_is_an_emit_mismatch(monkeypatch):
-    from olpsim.codegen import readback
+    """A post that writes what was not verified (here: every MoveL's speed doubled) is caught by the
+    read-back before anything is returned: EmitMismatch, its differences as data."""
+    from olpsim.codegen.rapid.post import RapidPost
 
     cell = pipeline.read(ROOT / "examples" / "pick_place")
     report = pipeline.check(cell, replay=False)
-    monkeypatch.setattr(readback, "compare", lambda job, files, lang: ["line 7: made up"])
-    with pytest.raises(pipeline.EmitMismatch, match="line 7: made up") as e:
+    real = RapidPost.speed
+    monkeypatch.setattr(RapidPost, "speed", lambda self, sp: real(self, dataclasses.replace(sp, tcp=2 * sp.tcp)))
+    with pytest.raises(pipeline.EmitMismatch, match=r"PICKPLACE\.mod:37: tcp of #3") as e:
         pipeline.emit(report, cell)
     assert list(e.value.files) == ["PICKPLACE.mod"]
+    assert {d.code for d in e.value.problems} == {"tcp"}
 
 
 def _report_json(report) -> dict:

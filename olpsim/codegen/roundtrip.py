@@ -401,11 +401,15 @@ def _deg(q) -> tuple[float, ...] | None:
     return tuple(round(float(np.degrees(v)), 4) for v in q) if q is not None else None
 
 
+def _unstated(v) -> bool:
+    return v is None or (isinstance(v, (tuple, list)) and len(v) == 0)
+
+
 def _same(a, b) -> bool:
-    """Two stated values agree: both unstated, or numbers (or tuples of numbers) within
-    :data:`TOL_VALUE`."""
-    if a is None or b is None:
-        return a is None and b is None
+    """Two stated values agree: both unstated (None, or an empty record), or numbers (or tuples of
+    numbers) within :data:`TOL_VALUE`."""
+    if _unstated(a) or _unstated(b):
+        return _unstated(a) and _unstated(b)
     if isinstance(a, (tuple, list)) or isinstance(b, (tuple, list)):
         a, b = tuple(np.ravel(a)), tuple(np.ravel(b))
         return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))

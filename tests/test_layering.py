@@ -28,7 +28,7 @@ LAYERS = [
     {"program"},  # existing controller programs read for verification (issue 21): after the posts, never in them
     {"calibrate"},  # frame and tool fits -> measured poses for cell.toml (it reads the scene's config)
     {"report", "preview"},
-    {"pipeline", "repair"},  # repair: a driver like the pipeline (it runs the stages in order)
+    {"pipeline", "repair", "place"},  # repair, place: drivers like the pipeline (they run the stages in order)
     {"cli", "__main__"},
     {""},  # the package itself (olpsim/__init__.py): re-exports the pipeline
 ]

@@ -6,18 +6,28 @@ from contextlib import contextmanager
 
 
 @contextmanager
-def progress_bar(description: str, total: float | None, quiet: bool = False):
-    """Yields ``step(advance=1, description=None)``; a no-op when quiet or not on a terminal."""
+def progress_bar(description: str, total: float | None, quiet: bool = False, eta: bool = False):
+    """Yields ``step(advance=1, description=None)``; a no-op when quiet or not on a terminal.
+    ``eta``: also the time remaining, from the rate so far."""
     from rich.console import Console
 
     console = Console(stderr=True)
     if quiet or not console.is_terminal:
         yield lambda advance=1, description=None: None
         return
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                  console=console, transient=True) as p:
+    cols = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn()]
+    if eta:
+        cols += [TextColumn("ETA"), TimeRemainingColumn()]
+    with Progress(*cols, console=console, transient=True) as p:
         task = p.add_task(description, total=total)
 
         def step(advance=1, description=None):

@@ -26,7 +26,25 @@ from .step_writer import trsf
 _FILE_NAME = re.compile(r"(FILE_NAME\('(?:[^']|'')*',\s*')([^']*)(')")
 
 
-def _find(tool, roots, path: str):
+def read_document(src: str | Path, why: str):
+    """``(doc, shape tool, free shapes)`` of the STEP file ``src`` read into an XCAF document in mm
+    (names, colours and layers kept); ``why`` ends the message of a file that cannot be read."""
+    o.quiet()
+    doc = o.new_document()
+    o.XCAFDoc_DocumentTool.SetLengthUnit_s(doc, 0.001)  # the document in mm, as the file is written
+    reader = o.STEPCAFControl_Reader()
+    reader.SetNameMode(True)
+    reader.SetColorMode(True)
+    reader.SetLayerMode(True)
+    if reader.ReadFile(str(src)) != o.IFSelect_RetDone or not reader.Transfer(doc):
+        raise InputError(f"{src}: the STEP file cannot be read again {why}")
+    tool = o.XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    roots = o.LabelSequence()
+    tool.GetFreeShapes(roots)
+    return doc, tool, roots
+
+
+def find_component(tool, roots, path: str, what: str = "component"):
     """The component label at instance path ``path`` (``root/…/name``) and its global placement."""
     from OCP.TDF import TDF_Label
 
@@ -52,7 +70,7 @@ def _find(tool, roots, path: str):
             label = ref if name != names[-1] else hit
         else:
             return label, loc
-    raise InputError(f"cannot find the tool model {path} again in the STEP file")
+    raise InputError(f"cannot find the {what} {path} again in the STEP file")
 
 
 def write_with_vias(src: str | Path, dst: str | Path, vias: list[tuple[str, np.ndarray]], tool_path: str,
@@ -61,22 +79,11 @@ def write_with_vias(src: str | Path, dst: str | Path, vias: list[tuple[str, np.n
     flange pose is ``T_U_F_tool``) per ``(name, T_U_F)`` of ``vias``; poses in metres."""
     from OCP.TDF import TDF_Label
 
-    o.quiet()
-    doc = o.new_document()
-    o.XCAFDoc_DocumentTool.SetLengthUnit_s(doc, 0.001)  # the document in mm, as the file is written
-    reader = o.STEPCAFControl_Reader()
-    reader.SetNameMode(True)
-    reader.SetColorMode(True)
-    reader.SetLayerMode(True)
-    if reader.ReadFile(str(src)) != o.IFSelect_RetDone or not reader.Transfer(doc):
-        raise InputError(f"{src}: the STEP file cannot be read again to add the vias")
-    tool = o.XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
-    roots = o.LabelSequence()
-    tool.GetFreeShapes(roots)
+    doc, tool, roots = read_document(src, "to add the vias")
     root = roots.Value(1)
     if not o.XCAFDoc_ShapeTool.IsAssembly_s(root):
         raise InputError(f"{src}: its top shape is no assembly; the vias need one to be added to")
-    comp, loc = _find(tool, roots, tool_path)
+    comp, loc = find_component(tool, roots, tool_path, "tool model")
     proto = TDF_Label()
     o.XCAFDoc_ShapeTool.GetReferredShape_s(comp, proto)
     T_U_N = trsf_matrix(loc.Transformation())  # the tool model's placement, mm
@@ -86,6 +93,11 @@ def write_with_vias(src: str | Path, dst: str | Path, vias: list[tuple[str, np.n
         T = mm @ np.asarray(T_U_F, dtype=float) @ np.linalg.inv(mm) @ T_F_N
         label = tool.AddComponent(root, proto, o.TopLoc_Location(trsf(T)))
         o.TDataStd_Name.Set_s(label, o.TCollection_ExtendedString(name))
+    return write_document(doc, tool, dst, time_stamp)
+
+
+def write_document(doc, tool, dst: str | Path, time_stamp: str) -> Path:
+    """Write the XCAF document ``doc`` to ``dst`` (AP214, mm), its header's time ``time_stamp``."""
     tool.UpdateAssemblies()
     w = o.STEPCAFControl_Writer()
     w.SetNameMode(True)

@@ -1,0 +1,133 @@
+"""Where stage 2 runs: local worker processes (the default) or Ray actors (``--engine ray``).
+
+Both engines run the same tasks on the same :class:`~.task.Worker` (the stack imported and the
+cell loaded once per worker) and return the same plain results; the study sorts them itself, so
+the ranking does not depend on which engine ran them or in which order they finished.
+
+- ``local``: a spawned process pool; each process builds its worker in the pool's initializer.
+- ``ray``: one actor per worker (``num_cpus=1`` each) on a local Ray that olpsim starts (and
+  stops) with as many CPUs as workers, or on the cluster at ``address`` (``ray start --head`` on
+  the head node; docs/place.md). A Ray that the caller already started (``ray.init``) is used as
+  it is and left running. Ray is the optional extra ``olpsim[ray]``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import InputError
+
+ENGINES = ("local", "ray")
+INSTALL_RAY = ("--engine ray needs Ray, the optional extra olpsim[ray]: pip install 'olpsim[ray]' "
+               "(or pip install ray); --engine local needs nothing")
+
+#: The worker of this process (local engine): built once by the pool's initializer.
+_WORKER = None
+
+
+@dataclass(frozen=True)
+class CellFiles:
+    """What a worker needs to load the cell anywhere: its name and its files' bytes."""
+
+    name: str
+    step: bytes
+    toml: bytes | None
+    robot: str | None
+    replay: bool | None
+
+
+@dataclass(frozen=True)
+class EngineRun:
+    """The results (in task order) and what the engine cost."""
+
+    results: tuple[dict, ...]
+    engine: str
+    workers: int
+    startup_s: float  # until every worker had the cell loaded (local: included in wall_s)
+    wall_s: float  # the tasks, from the first submitted to the last done
+    task_s: float  # the sum of the verifications' own seconds, measured inside the workers
+
+
+def require_ray() -> None:
+    import importlib.util
+
+    if importlib.util.find_spec("ray") is None:
+        raise InputError(INSTALL_RAY)
+
+
+def _init_local(files: CellFiles) -> None:
+    import warnings
+
+    from .task import Worker
+
+    global _WORKER
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
+    _WORKER = Worker(files.name, files.step, files.toml, files.robot, files.replay)
+
+
+def _local_task(index: int, T_U_M: list) -> dict:
+    assert _WORKER is not None  # the pool's initializer built it
+    return _WORKER.verify(index, T_U_M)
+
+
+def run_local(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int,
+              done: Callable[[dict], None]) -> EngineRun:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    t0 = time.perf_counter()
+    out: dict[int, dict] = {}
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_local,
+                             initargs=(files,)) as ex:
+        try:
+            futs = [ex.submit(_local_task, i, T) for i, T in tasks]
+            for fut in as_completed(futs):
+                r = fut.result()
+                out[r["index"]] = r
+                done(r)
+        except BaseException:
+            ex.shutdown(wait=False, cancel_futures=True)
+            raise
+    wall = time.perf_counter() - t0
+    results = tuple(out[i] for i, _ in tasks)
+    return EngineRun(results, "local", workers, 0.0, wall, sum(r["seconds"] for r in results))
+
+
+def run_ray(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int, address: str | None,
+            done: Callable[[dict], None]) -> EngineRun:
+    require_ray()
+    import logging
+
+    import ray
+    from ray.util import ActorPool
+
+    from .task import Worker
+
+    started = False
+    t0 = time.perf_counter()
+    if not ray.is_initialized():
+        kw = {"address": address} if address else {"num_cpus": workers}
+        ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kw)
+        started = True
+    try:
+        remote: Any = ray.remote(num_cpus=1)(Worker)
+        actors: list[Any] = [remote.remote(files.name, files.step, files.toml, files.robot, files.replay)
+                             for _ in range(workers)]
+        ray.get([a.ping.remote() for a in actors])  # every actor has the cell loaded
+        t1 = time.perf_counter()
+        out: dict[int, dict] = {}
+        pool = ActorPool(actors)
+        for r in pool.map_unordered(lambda a, v: a.verify.remote(*v), list(tasks)):
+            out[r["index"]] = r
+            done(r)
+        wall = time.perf_counter() - t1
+        for a in actors:
+            ray.kill(a)
+    finally:
+        if started:
+            ray.shutdown()
+    results = tuple(out[i] for i, _ in tasks)
+    return EngineRun(results, "ray", workers, t1 - t0, wall, sum(r["seconds"] for r in results))

@@ -95,9 +95,11 @@ def test_runtime_dependencies_are_what_the_package_imports():
     unused = sorted(d for d, m in module_of.items() if m not in imports)
     unused += sorted(d for d in deps & DATA_ONLY if d not in strings)
     assert not unused, f"declared in [project] dependencies but not used by olpsim: {unused}"
-    # an optional command's library is declared in its own extra (`repair`: OMPL, docs/repair.md)
+    # an optional command's library is declared in its own extra (`repair`: OMPL, docs/repair.md;
+    # `ray`: the Ray engine of `olpsim place`, docs/place.md)
     extras = _toml.load(ROOT / "pyproject.toml")["project"]["optional-dependencies"]
-    optional = {re.match(r"[A-Za-z0-9._-]+", d).group(0).lower() for d in extras.get("repair", ())}
+    optional = {re.match(r"[A-Za-z0-9._-]+", d).group(0).lower()
+                for name in ("repair", "ray") for d in extras.get(name, ())}
     undeclared = sorted(imports - set(module_of.values()) - {IMPORTS_OF.get(d, d.replace("-", "_")) for d in optional})
     assert not undeclared, f"imported by olpsim but not declared in [project] dependencies: {undeclared}"
     assert "python-fcl" not in deps and "fcl" not in imports  # the benchmark peer stays out

@@ -1,8 +1,9 @@
 """``olpsim regress DIR [-j N] [--junit FILE] [--json] [--reports DIR] [--quiet] [--no-replay]
-[--allow-other-kinds]``.
+[--allow-other-kinds] [--engine local|ray] [--address ADDR]``.
 
 Finds every cell below DIR (a folder holding ``cell.step`` and ``cell.toml``) and
-runs, in parallel worker processes (spawned: each loads its own models), the
+runs, in parallel worker processes (spawned: each loads its own models; ``--engine ray``: Ray
+actors that keep the stack imported, locally or on a cluster, docs/place.md §2), the
 verification and, for a cell that passes, the emit step into a temporary folder
 with the read-back check (the program is read back and compared with the verified
 plan, as ``olpsim emit`` does before writing).
@@ -58,6 +59,9 @@ def register(sub) -> None:
     p.add_argument("--no-replay", action="store_true", help="skip the MuJoCo replay (faster)")
     p.add_argument("--allow-other-kinds", action="store_true",
                    help="a cell expecting fail:<kind> may also have findings of other kinds")
+    p.add_argument("--engine", default="local", choices=("local", "ray"),
+                   help="local worker processes (default) or Ray actors (the extra olpsim[ray], docs/place.md)")
+    p.add_argument("--address", metavar="ADDR", help="--engine ray: an existing Ray cluster (default: a local Ray)")
     p.set_defaults(func=run)
 
 
@@ -255,6 +259,16 @@ def _stop_workers(ex) -> None:
         ex.shutdown(wait=True, cancel_futures=True)  # the workers are gone: this only closes the pool's queues
 
 
+def _ray_init() -> None:
+    """A Ray actor runs many cells: the CAD kernel loaded once, no numpy warnings (as :func:`_worker_init`,
+    without its signal handlers: Ray stops its actors itself)."""
+    from ..scene import preload_kernel
+    from . import quiet_numeric_warnings
+
+    quiet_numeric_warnings()
+    preload_kernel()
+
+
 def run(args) -> int:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -271,16 +285,33 @@ def run(args) -> int:
         raise InputError(f"{root}: not a folder; give the folder that holds the cells (e.g. olpsim regress examples)")
     if args.jobs is not None and args.jobs < 1:
         raise InputError(f"-j {args.jobs}: expected at least 1 worker")
+    if args.engine == "ray":
+        from ..place.engine import require_ray
+
+        require_ray()
+    elif args.address:
+        raise InputError("--address is for --engine ray (a Ray cluster's address)")
     cells = find_cells(root)
     if not cells:
         raise InputError(f"{root}: no cell below it (a cell is a folder with cell.step and cell.toml)")
     jobs = min(args.jobs or os.cpu_count() or 1, len(cells))
     t0 = time.perf_counter()
     results = {}
-    with progress_bar(f"regress: {len(cells)} cell(s), {jobs} worker(s)", len(cells), args.quiet or args.json) as step:
-        ex = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"), initializer=_worker_init)
+    with progress_bar(f"regress: {len(cells)} cell(s), {jobs} worker(s)", len(cells), args.quiet or args.json,
+                      eta=True) as step:
+        if args.engine == "ray":
+            from ..place.engine import map_ray
+
+            def done(i: int, r: dict) -> None:
+                results[cells[i]] = r
+                step(1, f"regress: {cells[i].name} done")
+
+            map_ray(run_cell, [(str(c), not args.no_replay, args.allow_other_kinds, _report_dir(args.reports, root, c))
+                               for c in cells], jobs, args.address, done, init=_ray_init)
+        ex = None if args.engine == "ray" else ProcessPoolExecutor(
+            max_workers=jobs, mp_context=mp.get_context("spawn"), initializer=_worker_init)
         try:
-            futs = {ex.submit(run_cell, str(c), not args.no_replay, args.allow_other_kinds,
+            futs = {} if ex is None else {ex.submit(run_cell, str(c), not args.no_replay, args.allow_other_kinds,
                               _report_dir(args.reports, root, c)): c for c in cells}
             for fut in as_completed(futs):
                 c = futs[fut]
@@ -294,9 +325,11 @@ def run(args) -> int:
                 results[c] = r
                 step(1, f"regress: {c.name} done")
         except BaseException:  # Ctrl-C, SIGTERM: the workers (and their readers) end now, not after their cells
-            _stop_workers(ex)
+            if ex is not None:
+                _stop_workers(ex)
             raise
-        ex.shutdown(wait=True)
+        if ex is not None:
+            ex.shutdown(wait=True)
     total = time.perf_counter() - t0
     out = []
     for c in cells:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,6 +24,9 @@ from ..errors import InputError
 ENGINES = ("local", "ray")
 INSTALL_RAY = ("--engine ray needs Ray, the optional extra olpsim[ray]: pip install 'olpsim[ray]' "
                "(or pip install ray); --engine local needs nothing")
+
+#: Seconds a local worker waits for the others to have the cell loaded before it starts anyway.
+READY_TIMEOUT_S = 600.0
 
 #: The worker of this process (local engine): built once by the pool's initializer.
 _WORKER = None
@@ -46,19 +50,23 @@ class EngineRun:
     results: tuple[dict, ...]
     engine: str
     workers: int
-    startup_s: float  # until every worker had the cell loaded (local: included in wall_s)
+    startup_s: float  # until every worker had the cell loaded
     wall_s: float  # the tasks, from the first submitted to the last done
     task_s: float  # the sum of the verifications' own seconds, measured inside the workers
 
 
 def require_ray() -> None:
-    import importlib.util
+    """An :class:`InputError` naming the extra when Ray cannot be imported (not installed, or broken)."""
+    try:
+        import ray  # noqa: F401
+    except ImportError as e:
+        raise InputError(f"{INSTALL_RAY} ({type(e).__name__}: {e})") from None
 
-    if importlib.util.find_spec("ray") is None:
-        raise InputError(INSTALL_RAY)
 
-
-def _init_local(files: CellFiles) -> None:
+def _init_local(files: CellFiles, ready) -> None:
+    """A pool process: its worker built, then it waits at ``ready`` (a barrier of every process) so
+    that the study's tasks start when every worker has the cell loaded."""
+    import threading
     import warnings
 
     from .task import Worker
@@ -66,11 +74,19 @@ def _init_local(files: CellFiles) -> None:
     global _WORKER
     warnings.filterwarnings("ignore", category=RuntimeWarning)
     _WORKER = Worker(files.name, files.step, files.toml, files.robot, files.replay)
+    try:
+        ready.wait(READY_TIMEOUT_S)
+    except threading.BrokenBarrierError:  # a worker that never came: the tasks run on those that did
+        pass
 
 
 def _local_task(index: int, T_U_M: list) -> dict:
     assert _WORKER is not None  # the pool's initializer built it
     return _WORKER.verify(index, T_U_M)
+
+
+def _ping() -> bool:
+    return True
 
 
 def run_local(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int,
@@ -80,9 +96,15 @@ def run_local(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int,
 
     t0 = time.perf_counter()
     out: dict[int, dict] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_local,
-                             initargs=(files,)) as ex:
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_local,
+                             initargs=(files, ctx.Barrier(workers))) as ex:
         try:
+            # one ping per worker: the pool starts a process for each (none is idle yet), and every one
+            # answers once all have passed the barrier, with the cell loaded
+            for f in [ex.submit(_ping) for _ in range(workers)]:
+                f.result()
+            t1 = time.perf_counter()
             futs = [ex.submit(_local_task, i, T) for i, T in tasks]
             for fut in as_completed(futs):
                 r = fut.result()
@@ -91,28 +113,40 @@ def run_local(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int,
         except BaseException:
             ex.shutdown(wait=False, cancel_futures=True)
             raise
-    wall = time.perf_counter() - t0
+    wall = time.perf_counter() - t1
     results = tuple(out[i] for i, _ in tasks)
-    return EngineRun(results, "local", workers, 0.0, wall, sum(r["seconds"] for r in results))
+    return EngineRun(results, "local", workers, t1 - t0, wall, sum(r["seconds"] for r in results))
 
 
-def run_ray(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int, address: str | None,
-            done: Callable[[dict], None]) -> EngineRun:
+@contextmanager
+def ray_session(workers: int, address: str | None):
+    """Ray, started here (local, ``workers`` CPUs, or connected to ``address``) and stopped at the
+    end; a Ray the caller started is used and left running."""
     require_ray()
     import logging
 
     import ray
-    from ray.util import ActorPool
-
-    from .task import Worker
 
     started = False
-    t0 = time.perf_counter()
     if not ray.is_initialized():
         kw = {"address": address} if address else {"num_cpus": workers}
         ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kw)
         started = True
     try:
+        yield ray
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def run_ray(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int, address: str | None,
+            done: Callable[[dict], None]) -> EngineRun:
+    from .task import Worker
+
+    t0 = time.perf_counter()
+    with ray_session(workers, address) as ray:
+        from ray.util import ActorPool
+
         remote: Any = ray.remote(num_cpus=1)(Worker)
         actors: list[Any] = [remote.remote(files.name, files.step, files.toml, files.robot, files.replay)
                              for _ in range(workers)]
@@ -126,8 +160,35 @@ def run_ray(files: CellFiles, tasks: Sequence[tuple[int, list]], workers: int, a
         wall = time.perf_counter() - t1
         for a in actors:
             ray.kill(a)
-    finally:
-        if started:
-            ray.shutdown()
     results = tuple(out[i] for i, _ in tasks)
     return EngineRun(results, "ray", workers, t1 - t0, wall, sum(r["seconds"] for r in results))
+
+
+class Host:
+    """A Ray actor that keeps the stack imported (``init()`` once) and runs module-level functions."""
+
+    def __init__(self, init: Callable[[], None] | None = None):
+        if init is not None:
+            init()
+
+    def call(self, fn: Callable, index: int, args: tuple) -> tuple[int, Any]:
+        return index, fn(*args)
+
+
+def map_ray(fn: Callable, arglist: Sequence[tuple], workers: int, address: str | None,
+            done: Callable[[int, Any], None], init: Callable[[], None] | None = None) -> list:
+    """``[fn(*args) for args in arglist]`` on ``workers`` Ray actors (:class:`Host`), in ``arglist``'s
+    order; ``done(index, result)`` as each finishes (``olpsim regress --engine ray``)."""
+    with ray_session(workers, address) as ray:
+        from ray.util import ActorPool
+
+        remote: Any = ray.remote(num_cpus=1)(Host)
+        actors: list[Any] = [remote.remote(init) for _ in range(workers)]
+        out: dict[int, Any] = {}
+        pool = ActorPool(actors)
+        for i, r in pool.map_unordered(lambda a, v: a.call.remote(fn, v[0], v[1]), list(enumerate(arglist))):
+            out[i] = r
+            done(i, r)
+        for a in actors:
+            ray.kill(a)
+    return [out[i] for i in range(len(arglist))]

@@ -30,7 +30,7 @@ def moved_cell(cell: Cell, T_U_M: np.ndarray) -> Cell:
 
     base = cell.robot_base
     assert base is not None  # the study refuses a cell without one (olpsim.place.run)
-    T = np.asarray(T_U_M, dtype=float)
+    T = np.array(T_U_M, dtype=float)  # a copy: it is made read-only below
     D = T @ np.linalg.inv(np.asarray(base.T_U_M, dtype=float))  # old {U} placement -> new
     ped = tuple(Body(b.name, b.instance_path, D @ np.asarray(b.T_U_X), b.mesh.transformed(D), b.frame)
                 for b in base.pedestal)

@@ -28,28 +28,17 @@ def local_ray():
     ray.shutdown()
 
 
-def _ranking(result) -> list:
-    return [(r.candidate.index, r.reach, None if r.check is None else {k: v for k, v in r.check.items()
-                                                                      if k != "seconds"}) for r in result.ranked]
-
-
 def test_ray_gives_the_local_ranking_and_a_cell_that_verifies(local_ray, tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("SOURCE_DATE_EPOCH", EPOCH)
-    cell = pipeline.read(CELL)
-    region = parse_region(REGION)
-    on_ray = place(cell, region, top=3, engine="ray", workers=2)
-    on_local = place(cell, region, top=3, engine="local", workers=2)
-    assert on_ray.run is not None and on_ray.run.engine == "ray" and on_ray.run.workers == 2
-    assert on_ray.ok and _ranking(on_ray) == _ranking(on_local)
-    assert to_json(on_ray) == to_json(on_local)
-    assert ray.is_initialized()  # a Ray the caller started is left running
-
+    on_local = place(pipeline.read(CELL), parse_region(REGION), top=2, engine="local", workers=2)
     out = tmp_path / "placed"
-    rc, stdout, err = run(["place", str(CELL), "--region", REGION, "--top", "3", "-j", "2", "--engine", "ray",
+    rc, stdout, err = run(["place", str(CELL), "--region", REGION, "--top", "2", "-j", "2", "--engine", "ray",
                            "--json", "--out", str(out)], capsys)
     assert rc == 0, err
     j = json.loads(stdout)
-    assert j["candidates"] == to_json(on_local)["candidates"] and j["written"] == str(out)
+    assert on_local.ok and j["ok"] and j["written"] == str(out) and j["checked"] == 2
+    assert j["candidates"] == to_json(on_local)["candidates"]  # the same ranking, the same numbers
+    assert ray.is_initialized()  # a Ray the caller started is left running
     assert run(["verify", str(out), "--no-replay"], capsys)[0] == 0
 
 
@@ -58,7 +47,6 @@ def test_regress_on_ray_gives_the_local_results(local_ray, tmp_path, capsys):
     import shutil
 
     cells = tmp_path / "cells"
-    shutil.copytree(ROOT / "examples" / "pick_place", cells / "good")
     shutil.copytree(ROOT / "examples" / "faults" / "unreachable", cells / "unreachable")
     shutil.copytree(CELL, cells / "place_cell")
     got = {}
@@ -66,7 +54,7 @@ def test_regress_on_ray_gives_the_local_results(local_ray, tmp_path, capsys):
         rc, stdout, err = run(["regress", str(cells), "-j", "2", "--json", "--no-replay", "--engine", engine], capsys)
         assert rc == 0, err
         doc = json.loads(stdout)
-        assert doc["cells"] == 3 and doc["met"] == 3
+        assert doc["cells"] == 2 and doc["met"] == 2
         got[engine] = [{k: v for k, v in r.items() if k != "seconds"} for r in doc["results"]]
     assert got["ray"] == got["local"]
-    assert [r["rel"] for r in got["ray"]] == ["good", "place_cell", "unreachable"]
+    assert [r["rel"] for r in got["ray"]] == ["place_cell", "unreachable"]

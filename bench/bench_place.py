@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import datetime as dt
-import re
 import statistics
 import sys
 import time
@@ -135,15 +134,10 @@ def main() -> int:
             + table(s1, s2, rtt))
     print(text)
     if a.write:
-        path = ROOT / "bench" / "RESULTS.md"
-        body = path.read_text(encoding="utf-8")
-        block = f"{SECTION}\n\n{text}\n{NOTE}\n"
-        if SECTION in body:
-            body = re.sub(re.escape(SECTION) + r".*?(?=\n## |\Z)", lambda _: block.rstrip("\n") + "\n", body,
-                          flags=re.S)
-        else:
-            body = body.rstrip("\n") + "\n\n\n" + block
-        path.write_text(body, encoding="utf-8")
+        sys.path.insert(0, str(ROOT / "bench"))
+        from bench_sections import write_section
+
+        write_section(ROOT / "bench" / "RESULTS.md", SECTION, f"{SECTION}\n\n{text}\n{NOTE}\n")
     return 0
 
 

@@ -55,42 +55,66 @@ def _as_drawn(cell: Cell, step):
     return next(s for s in drawn.steps if s.instance_path == step.instance_path)
 
 
-def write_repaired(result: RepairResult, cell: Cell, spec: RobotSpec, out: str | Path, *,
-                   replay: bool | None = None, overwrite: bool = False) -> Report:
-    """Write the repaired cell of an ok ``result`` into ``out`` and return its verification report
-    (read back from the written files). A report that fails leaves ``out`` untouched: the caller
-    reports it (exit 1)."""
-    from .. import files, pipeline
-    from ..scene import config_path
-    from ..scene.contain import contained
+def check_out(cell: Cell, out: str | Path, overwrite: bool, what: str = "repaired", doing: str = "repaired") -> Path:
+    """DIR for a cell written from ``cell``: not the cell's own folder, and no cell in it unless
+    ``overwrite`` (``what``: the written cell's adjective, ``doing``: what is done to ``cell``)."""
+    from .. import files
 
     out = files.check_dir(out)
     if out.exists() and Path(cell.source).parent.resolve() == out.resolve():
-        raise InputError(f"{out}: is the folder of the cell being repaired; write the repaired cell into another DIR "
+        raise InputError(f"{out}: is the folder of the cell being {doing}; write the {what} cell into another DIR "
                          "(the original stays as it is)")
     for name in ("cell.step", "cell.toml"):
         if (out / name).exists() and not overwrite:
-            raise InputError(f"{out / name}: exists; pass --overwrite to replace the repaired cell in {out}")
-    if not cell.steps:
-        raise InputError(f"{cell.source}: the cell has no step_* tool model to copy as the vias' tool model")
-    first = _as_drawn(cell, cell.steps[0])
-    vias = [(v.name, np.asarray(v.T_U_F)) for v in result.vias]
-    stage = out.absolute().parent / f".{out.name}.repair"
+            raise InputError(f"{out / name}: exists; pass --overwrite to replace the {what} cell in {out}")
+    return out
+
+
+def write_verified(cell: Cell, spec: RobotSpec, out: Path, write_step, *, replay: bool | None = None,
+                   extra: dict[str, bytes] | None = None, tag: str = "repair") -> Report:
+    """``write_step(path)`` writes the new cell.step; cell.toml is copied beside it in a hidden folder
+    beside ``out``; the cell is read back and verified there, and only when it passes are its files
+    (and ``extra``: name -> bytes) moved into ``out``. Returns the report of the cell read back."""
+    from .. import files, pipeline
+    from ..scene import config_path
+
+    stage = out.absolute().parent / f".{out.name}.{tag}"
     shutil.rmtree(stage, ignore_errors=True)
     stage.mkdir(parents=True)
     try:
-        contained(str(cell.source), _write_step, str(cell.source), str(stage / "cell.step"), vias,
-                  first.instance_path, np.asarray(first.T_U_F), time_stamp())
+        write_step(stage / "cell.step")
         toml = config_path(Path(cell.source))
         if toml is not None and Path(toml).is_file():
             shutil.copyfile(toml, stage / "cell.toml")
-        again = pipeline.read(stage, spec.name)  # the robot repaired for (a --robot override included)
+        again = pipeline.read(stage, spec.name)  # the robot written for (a --robot override included)
         report = pipeline.check(again, spec, replay=replay)
         if report.ok:
             files.ensure_dir(out)
             for name in ("cell.step", "cell.toml"):
                 if (stage / name).exists():
                     files.write_atomic(out / name, (stage / name).read_bytes())
+            for name, data in sorted((extra or {}).items()):
+                files.write_atomic(out / name, data)
         return report
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+def write_repaired(result: RepairResult, cell: Cell, spec: RobotSpec, out: str | Path, *,
+                   replay: bool | None = None, overwrite: bool = False) -> Report:
+    """Write the repaired cell of an ok ``result`` into ``out`` and return its verification report
+    (read back from the written files). A report that fails leaves ``out`` untouched: the caller
+    reports it (exit 1)."""
+    from ..scene.contain import contained
+
+    out = check_out(cell, out, overwrite)
+    if not cell.steps:
+        raise InputError(f"{cell.source}: the cell has no step_* tool model to copy as the vias' tool model")
+    first = _as_drawn(cell, cell.steps[0])
+    vias = [(v.name, np.asarray(v.T_U_F)) for v in result.vias]
+
+    def write_step(path: Path) -> None:
+        contained(str(cell.source), _write_step, str(cell.source), str(path), vias, first.instance_path,
+                  np.asarray(first.T_U_F), time_stamp())
+
+    return write_verified(cell, spec, out, write_step, replay=replay)

@@ -122,6 +122,31 @@ def test_no_candidate_reaches_exit_1_with_the_best_tries(tmp_path, capsys):
     assert not out.exists()
 
 
+def test_no_candidate_verifies_exit_1_with_why_each_failed(tmp_path, capsys):
+    """Every candidate reaches every target (stage 1), and none keeps a clearance of 60 mm (stage 2)."""
+    import shutil
+
+    d = tmp_path / "tight"
+    shutil.copytree(CELL, d)
+    toml = (d / "cell.toml").read_text(encoding="utf-8")
+    assert "clearance_mm = 5\n" in toml
+    (d / "cell.toml").write_text(toml.replace("clearance_mm = 5\n", "clearance_mm = 60\n"), encoding="utf-8")
+    out = tmp_path / "none"
+    rc, stdout, err = run(["place", str(d), "--region", "x=100..100,y=50..100", "--top", "2", "-j", "2", "--json",
+                           "--out", str(out)], capsys)
+    assert rc == 1, err
+    j = json.loads(stdout)
+    assert not j["ok"] and j["best"] is None and j["written"] is None
+    assert j["reachable"] == j["checked"] == 2 and j["verified"] == 0
+    for c in j["candidates"]:
+        assert c["checked"] and not c["verified"] and any("clearance 60.0 mm" in f for f in c["findings"])
+    assert not out.exists()
+    from olpsim.cli.place_cmd import text
+
+    said = text(j)  # what the command prints without --json
+    assert said.startswith("NO PLACEMENT") and "the best tries" in said and "FAIL" in said and "collision:" in said
+
+
 @pytest.mark.parametrize("argv, says", [
     (["--region", "x=0..100"], ["--region", "y=A..B is required"]),
     (["--region", "x=0..100,y=5..1"], ["--region", "A <= B"]),

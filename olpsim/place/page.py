@@ -3,7 +3,7 @@
 The map is a plain SVG of the region's x-y plane, one square per grid point (the best of its
 heights and turns when the region has several): grey where no target is reachable, red to
 yellow by the share of targets reachable, blue where every target is reachable but the point was
-not verified, orange where verification failed, green where it passed, darker for a shorter
+not verified, purple where verification failed, green where it passed, darker for a shorter
 cycle time. A ring marks the best placement, a cross where the robot is drawn. Deterministic:
 the same study gives the same bytes.
 """
@@ -68,12 +68,13 @@ def _colour(r: Ranked, fastest: float, slowest: float) -> str:
         g = int(round(110 + 90 * f))  # darker green for a shorter cycle
         return f"#2c{g:02x}3c"
     if r.check is not None:
-        return "#f28e2b"
+        return "#9467bd"
     if r.reach >= 1.0:
         return "#7fb3e6"
     if r.reach <= 0.0:
         return "#bbbbbb"
-    return f"#e0{int(round(60 + 160 * r.reach)):02x}40"  # red (little reach) to yellow (almost all)
+    a, b = (214, 39, 40), (235, 215, 60)  # red (little reach) to yellow (almost all)
+    return "#" + "".join(f"{int(round(x + (y - x) * r.reach)):02x}" for x, y in zip(a, b, strict=True))
 
 
 def map_svg(result: PlaceResult, size: int = 520) -> str:
@@ -143,7 +144,7 @@ def render_page(result: PlaceResult) -> str:
          f"{result.yaw_step_deg:g} deg, objective {escape(result.objective)}: {d['count']} candidates, "
          f"{d['reachable']} reach every target, {d['checked']} verified fully, {d['verified']} pass.</p>",
          map_svg(result),
-         "<p>Grey: no target reachable; red to yellow: some; blue: all, not verified; orange: verification failed; "
+         "<p>Grey: no target reachable; red to yellow: some; blue: all, not verified; purple: verification failed; "
          "green: passes (darker: shorter cycle). Ring: the best placement; cross: where the robot is drawn.</p>",
          "<h2>Ranking</h2>", "<table><tr><th>rank</th><th>x mm</th><th>y mm</th><th>z mm</th><th>yaw deg</th>"
          "<th>reach</th><th>verified</th><th>cycle s</th><th>clearance mm</th><th>limit margin deg</th>"

@@ -130,7 +130,11 @@ def ray_session(workers: int, address: str | None):
     started = False
     if not ray.is_initialized():
         kw = {"address": address} if address else {"num_cpus": workers}
-        ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kw)
+        try:
+            ray.init(include_dashboard=False, log_to_driver=False, logging_level=logging.ERROR, **kw)
+        except Exception as e:  # no cluster at that address, or a local Ray that cannot start
+            where = f"--address {address}: cannot connect to the Ray cluster" if address else "cannot start a local Ray"
+            raise InputError(f"{where}: {type(e).__name__}: {e}") from None
         started = True
     try:
         yield ray

@@ -24,6 +24,7 @@ BAD = {
     "calibrate tool": ["calibrate", "tool", "abb_irb9000", "--joints", "nope.csv", "--json"],
     "repair": ["repair", "nope.step", "--out", "out_never", "--json"],
     "freecad install": ["freecad", "install", "--mod-dir", "/proc/version/x", "--json"],
+    "place": ["place", "nope.step", "--region", "x=0..1,y=0..1", "--out", "out_never", "--json"],
 }
 
 

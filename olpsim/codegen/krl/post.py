@@ -20,33 +20,45 @@ Decisions (sources in docs/krl.md):
   in ``$ROBROOT``), never ``TOOL_DATA[n]``/``BASE_DATA[n]``: writing those overwrites the robot's
   calibrated frames. ``$BASE`` is assigned when the frame changes, before the Cartesian move.
 - Every Cartesian point is an ``E6POS`` in the ``.dat`` with Status and Turn of the verified joints
-  (:meth:`KrlPost.configuration`, :func:`olpsim.conventions.kuka_status`/``kuka_turn``); the
-  controller uses them on PTP and ignores them on LIN/CIRC, where they are written all the same.
+  (:meth:`KrlPost.config_of`, :func:`olpsim.conventions.kuka_status`/``kuka_turn``: the one
+  encoding, written here and matched by the read-back and ``verify --program``); the controller
+  uses them on PTP and ignores them on LIN/CIRC, where they are written all the same. External
+  axes E1..E6 are 0.
 - Joint moves: ``$VEL_AXIS[i]`` = the plan's percent of every axis's maximum (KRL: an INT),
   Cartesian moves ``$VEL.CP`` in m/s and ``$VEL.ORI1``/``ORI2`` in deg/s.
 - Zones: exact stop, or ``C_DIS`` with ``$APO.CDIS`` = the verified corner radius in mm.
 - The first motion is a PTP to the home joints as an ``E6AXIS`` (the BCO run).
+- ``WAIT SEC`` with 3 decimals (:attr:`KrlPost.wait_resolution_s`: a shorter dwell is refused);
+  ``WAIT FOR`` has no time-out in KRL, so a wait with one is refused.
 - Cycles: ``FOR CYCLE = 1 TO n`` with ``DECL INT CYCLE`` in the program's declaration part.
 - CRLF line endings (docs/krl.md §1).
 """
 
 from __future__ import annotations
 
+import math
+import re
+from collections.abc import Mapping
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ... import conventions as cv
+from ...errors import InputError
 from ...plan import ir
-from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, fmt_g
+from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, fmt_g, split_crlf, targets_of
 from ..job import Job
-from ..model import DEFAULT_READ
+from ..model import DEFAULT_READ, FrameData, ProgramFile, ProgramReadError, ReadOptions, ToolData, Where
+from ..roundtrip import expected_steps
 from .names import KRL_MAX_IDENT, KrlNames, krl_ident, krl_ident_ok
-from .read import KrlProgram, read_krl
+from .reader import read_krl, unmarked
 
 if TYPE_CHECKING:
-    from ...ik.program import Branch, SolvedMotion, SolvedProgram
+    from ...ik.program import Branch, SolvedMotion
     from ...robot.spec import RobotSpec
+    from ...scene.config import CellConfig
+    from ..roundtrip import Difference
 
 EOL = "\r\n"
 DECIMALS_MM = 4
@@ -55,6 +67,9 @@ EXT_AXES = ",".join(f"E{i} 0.0" for i in range(1, 7))
 #: The header comment lines in which :data:`GENERATED_MARK` counts (each file's first lines).
 HEADER_LINES = 6
 CYCLE = "CYCLE"
+#: The reader's names of the tool and the first base the program sets as literals.
+TOOL = "$TOOL"
+BASE = "$BASE"
 
 
 def frame_lit(T) -> str:
@@ -77,18 +92,47 @@ class KrlPost(PostProcessor):
     language = "krl"
     extension = ".src"
     reads = (".src", ".dat")
+    wait_resolution_s = 0.001  # WAIT SEC is written with 3 decimals
 
-    def config_of(self, spec, joints, branch):
-        """Status and Turn."""
+    # -- the controller -------------------------------------------------------------
+    def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:
+        name = program_name(program_name_)
+        return [name + ".src", name + ".dat"]
+
+    def config_of(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+        """Status and Turn ``(S, T)`` (:func:`olpsim.conventions.kuka_status`, ``kuka_turn``)."""
         if branch is None:
             return None
         return (cv.kuka_status(joints, branch.rear, branch.elbow_down), cv.kuka_turn(joints))
 
-    def program_files(self, path):
-        """The ``.src`` and its data list ``.dat`` beside it (same name, any case)."""
-        from ..model import ProgramReadError
+    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
+        """``{"status": S, "turn": T}``."""
+        c = self.config_of(spec, joints, branch)
+        return {} if c is None else {"status": c[0], "turn": c[1]}
 
-        def beside(ext):
+    def checks_config(self, kind: str) -> bool:
+        """The controller takes Status and Turn on PTP to a Cartesian point and ignores them on LIN and
+        CIRC (docs/krl.md §3)."""
+        return kind == "MoveJ"
+
+    def is_generated(self, text: str) -> bool:
+        """A ``;`` comment with :data:`GENERATED_MARK` in the file's first lines."""
+        lines = [s.strip() for s in unmarked(text).splitlines()[:HEADER_LINES]]
+        return any(s.startswith(";") and GENERATED_MARK in s for s in lines)
+
+    def check_cell(self, config: CellConfig) -> None:
+        """Also: ``$VEL_AXIS`` is an INT, so the joint speed is a whole percent."""
+        super().check_cell(config)
+        pct = float(config.motion.joint_speed_pct)
+        if pct != round(pct) or not 1 <= pct <= 100:
+            raise InputError(f"{config.key('motion.joint_speed_pct')}: {pct:g} %: KRL's $VEL_AXIS takes a whole "
+                             "percent, 1..100")
+
+    # -- the reader and what the files state ------------------------------------------------
+    def program_files(self, path: Path) -> list[Path]:
+        """The ``.src`` and its data list ``.dat`` beside it (same name, any case)."""
+
+        def beside(ext: str) -> Path | None:
             for p in sorted(path.parent.glob("*")) if path.parent.is_dir() else []:
                 if p.stem.lower() == path.stem.lower() and p.suffix.lower() == ext:
                     return p
@@ -100,42 +144,69 @@ class KrlPost(PostProcessor):
         dat = beside(".dat")
         return [src] + ([dat] if dat is not None else [])
 
-    def read_program(self, files, options=DEFAULT_READ):
-        from .reader import read_krl as read_program_krl
+    def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:
+        """The ``.src`` of ``files`` with its ``.dat`` (:func:`.reader.read_krl`)."""
+        src = [k for k in files if k.lower().endswith(".src")]
+        dat = [k for k in files if k.lower().endswith(".dat")]
+        if len(src) != 1 or len(dat) > 1 or len(files) != len(src) + len(dat):
+            raise ProgramReadError(f"a KRL program is one .src with its .dat, got {', '.join(sorted(files))}")
+        d = dat[0] if dat else None
+        return read_krl(files[src[0]], files[d] if d else None, src[0], d or "", options.max_steps)
 
-        src = next(k for k in files if k.lower().endswith(".src"))
-        dat = next((k for k in files if k.lower().endswith(".dat")), None)
-        return read_program_krl(files[src], files[dat] if dat else None, src, dat or "")
+    def check_files(self, job: Job, files: Mapping[str, str]) -> list[Difference]:
+        """CRLF throughout (docs/krl.md §1); one ``.src`` and one ``.dat`` whose ``DEF`` and ``DEFDAT``
+        name the module as the files do (the module name is the file name)."""
+        from ..roundtrip import Difference
 
-    # -- the controller -------------------------------------------------------------
-    def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:
-        name = program_name(program_name_)
-        return [name + ".src", name + ".dat"]
-
-    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-        """``{"status": S, "turn": T}`` (:func:`olpsim.conventions.kuka_status`, ``kuka_turn``)."""
-        if branch is None:
-            return {}
-        return {"status": cv.kuka_status(joints, branch.rear, branch.elbow_down), "turn": cv.kuka_turn(joints)}
-
-    def is_generated(self, text: str) -> bool:
-        """A ``;`` comment with :data:`GENERATED_MARK` in the file's first lines."""
-        lines = [s.strip() for s in text.splitlines()[:HEADER_LINES]]
-        return any(s.startswith(";") and GENERATED_MARK in s for s in lines)
-
-    def read(self, text: str) -> KrlProgram:
-        return read_krl(text)
-
-    def compare(self, job: Job, files: dict[str, str]) -> list[str]:
-        from .compare import compare_files
-
-        return compare_files(self, job, files)
-
-    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
-        prog = solved.program if isinstance(solved, Job) else solved.program
         out = []
-        if any(isinstance(ev, ir.WaitDI) and ev.timeout is not None for ev in _flat(prog.instructions)):
-            out.append("KRL: WAIT FOR $IN[n] has no time-out; the program waits until the input comes")
+        for name, text in sorted(files.items()):
+            problems: list[str] = []
+            split_crlf(text, problems, "KUKA's tools write .src/.dat with CRLF")
+            out += [Difference("file", None, Where(name, 1), "CRLF line endings", p) for p in problems[:1]]
+            stem, _, ext = name.rpartition(".")
+            opener = "DEF" if ext.lower() == "src" else "DEFDAT"
+            first = next((s.strip() for s in unmarked(text).splitlines() if s.strip() and not s.startswith("&")), "")
+            m = re.match(rf"{opener}\s+([A-Za-z_][A-Za-z0-9_]*)", first, re.I)
+            if m is None or m.group(1).upper() != stem.upper():
+                out.append(Difference("file", None, Where(name, 1), f"{opener} {stem}", first[:40]))
+        if sorted(n.rpartition(".")[2].lower() for n in files) != ["dat", "src"]:
+            out.append(Difference("file", None, None, "one .src and one .dat", ", ".join(sorted(files))))
+        return out
+
+    def statement(self, job: Job, m: SolvedMotion) -> dict[str, object]:
+        """PTP: ``$VEL_AXIS`` (the plan's whole percent); LIN and CIRC: ``$VEL.CP`` (6 decimals of m/s),
+        ``$VEL.ORI1`` and ``$VEL.ORI2`` (3 decimals of deg/s; the reader hands ORI2 on as ``speed_data``
+        with ``$ACC.ORI1``/``ORI2``, 0: not set); ``C_DIS`` with ``$APO.CDIS`` (3 decimals of mm)."""
+        ins = m.instruction
+        out: dict[str, object] = {"zone_data": ()}
+        if isinstance(ins, ir.MoveJ):
+            out.update(joint_pct=float(round(ins.speed.joint_pct)), speed_data=())
+        else:
+            ori = math.radians(round(float(np.degrees(ins.speed.orientation)), 3))
+            out.update(tcp=round(float(ins.speed.tcp), 6), orientation=ori, speed_data=(ori, 0.0, 0.0))
+        out["zone"] = None if ins.zone.fine else round(ins.zone.radius * 1000.0, 3) / 1000.0
+        return out
+
+    def tool_statement(self, job: Job) -> ToolData:
+        """``$TOOL`` with ``$LOAD.M`` (3 decimals of kg) and ``$LOAD.CM`` (3 decimals of mm, its axes
+        those of the flange: the reader's inertia is their quaternion, no ``$LOAD.J``)."""
+        t = job.tool
+        cx, cy, cz = (round(float(v), 3) / 1000.0 for v in t.cog_mm)
+        return ToolData(TOOL, t.T_F_T, round(float(t.mass_kg), 3), (cx, cy, cz), (1.0, 0.0, 0.0, 0.0))
+
+    def frame_statements(self, job: Job) -> dict[str, FrameData]:
+        """Each frame's ``$BASE`` literal, named as the reader names it: ``$BASE`` for the first value the
+        program sets, ``$BASE#2`` for the next other one, ... in the order the moves first use them."""
+        names: dict[str, str] = {}  # literal -> the reader's name
+        out: dict[str, FrameData] = {}
+        for ins in expected_steps(job.program.instructions):
+            for t in targets_of(ins):
+                if t.frame in out:
+                    continue
+                T = job.program.frame(t.frame)
+                lit = frame_lit(T)
+                name = names.setdefault(lit, BASE if not names else f"{BASE}#{len(names) + 1}")
+                out[t.frame] = FrameData(name, T)
         return out
 
     # -- set-up ---------------------------------------------------------------------
@@ -168,17 +239,17 @@ class KrlPost(PostProcessor):
 
     # -- data -----------------------------------------------------------------------
     def e6pos(self, prefix: str, m: SolvedMotion, target: ir.Target, joints, branch) -> str:
-        cfg = self.configuration(self.job.spec, joints, branch) if joints is not None else {}
-        if "status" not in cfg:
+        st = self.config_of(self.job.spec, joints, branch) if joints is not None else None
+        if st is None:
             raise CodegenError(f"{m.name}: no Status/Turn for the verified branch (robot language "
                                f"{self.job.spec.language!r})")
         name = self.names.take(f"{prefix}{m.number:0{self.width}d}", prefix)
-        lit = frame_lit(target.T_B_T)[:-1] + f",S {cfg['status']},T {cfg['turn']},{EXT_AXES}}}"
+        lit = frame_lit(target.T_B_T)[:-1] + f",S {st[0]},T {st[1]},{EXT_AXES}}}"
         self.data.append(f"DECL E6POS {name}={lit}")
         return name
 
     def frame(self, target: ir.Target) -> None:
-        self.set("$BASE", [f"$BASE = {frame_lit(self.job.program.frame(target.frame))}"])
+        self.set(BASE, [f"{BASE} = {frame_lit(self.job.program.frame(target.frame))}"])
 
     def approx(self, z: ir.Zone) -> str:
         if z.fine:
@@ -242,11 +313,17 @@ class KrlPost(PostProcessor):
 
     def wait_di(self, ins: ir.WaitDI) -> None:
         if ins.timeout is not None:
-            self.emit(f"; time-out {fmt_g(ins.timeout, 3)} s: KRL WAIT FOR has none, it waits for the input")
+            raise CodegenError(f"{ins.source or 'wait_di'}: a wait for $IN[{ins.signal}] with a time-out: KRL's "
+                               "WAIT FOR has none, and the KRL post writes waits without one")
         self.emit(f"WAIT FOR {'' if ins.value else 'NOT '}$IN[{int(ins.signal)}]")
 
     def wait(self, ins: ir.Wait) -> None:
-        self.emit(f"WAIT SEC {fmt(ins.seconds, 3)}")
+        seconds = self.stated_time(ins.seconds)
+        assert seconds is not None
+        if ins.seconds > 0 and seconds <= 0:
+            raise CodegenError(f"{ins.source or 'wait'}: a dwell of {ins.seconds:g} s would be written as WAIT SEC 0 "
+                               f"(the KRL post states {self.wait_resolution_s:g} s at the finest)")
+        self.emit(f"WAIT SEC {fmt(seconds, 3)}")
 
     def comment(self, text: str) -> None:
         self.emit(f"; {_ascii(text)}")
@@ -277,19 +354,11 @@ class KrlPost(PostProcessor):
         decl = [f"DECL INT {self.loop_var(d)}" for d in range(depth)]
         t = job.tool
         cog = {"X": t.cog_mm[0], "Y": t.cog_mm[1], "Z": t.cog_mm[2]}
-        init = [f"$TOOL = {frame_lit(t.T_F_T)}", f"$LOAD.M = {fmt_g(t.mass_kg, 3)}",
+        init = [f"{TOOL} = {frame_lit(t.T_F_T)}", f"$LOAD.M = {fmt_g(t.mass_kg, 3)}",
                 "$LOAD.CM = {" + ",".join(f"{k} {fmt_g(v, 3)}" for k, v in cog.items()) + ",A 0,B 0,C 0}"]
         src = [f"DEF {self.name}( )", mark, about, units, *decl, *init, *self.code, "END"]
         dat = [f"DEFDAT {self.name} PUBLIC", mark, about, *self.data, "ENDDAT"]
         return {f"{self.name}.src": EOL.join(src) + EOL, f"{self.name}.dat": EOL.join(dat) + EOL}
-
-
-def _flat(instructions):
-    for ins in instructions:
-        if isinstance(ins, ir.Loop):
-            yield from _flat(ins.body)
-        else:
-            yield ins
 
 
 def _max_depth(instructions) -> int:

@@ -1,4 +1,5 @@
-"""Reading a KUKA KRL program (``NAME.src`` with its data list ``NAME.dat``) for verification.
+"""The one KRL reader: a KUKA program (``NAME.src`` with its data list ``NAME.dat``) executed into the
+neutral :class:`~olpsim.codegen.model.ProgramFile`, for ``emit``'s read-back and ``verify --program``.
 
 docs/verify_program.md §KRL lists the subset exactly. The ``.dat`` beside the ``.src`` (same name,
 any case) gives the data: ``DECL [GLOBAL] E6POS|POS|E6AXIS|AXIS|FRAME|INT|REAL|BOOL name = value``;
@@ -6,17 +7,25 @@ the ``.src``: optional ``&`` header lines, ``DEF name( )`` … ``END`` (and furt
 subroutines of the same file), ``;`` comments (``;FOLD`` lines included), ``DECL`` of INT, REAL,
 BOOL and positions, ``$TOOL``/``$BASE`` as FRAME literals or data (``TOOL_DATA[n]``/``BASE_DATA[n]``:
 cell.toml's tool, the cell frame cell.toml ``[frames]`` numbers n), ``$VEL_AXIS[i]``, ``$VEL.CP``,
-``$VEL.ORI1``/``ORI2``, ``$APO.CDIS``, ``$ACC…`` and ``$LOAD…`` (not modelled), ``PTP``/``LIN``/
-``CIRC`` to data or literals with ``C_DIS``, ``$OUT[n] = TRUE|FALSE``, ``WAIT SEC``, ``WAIT FOR
-[NOT] $IN[n]``, ``FOR … TO … [STEP …] … ENDFOR``, ``WHILE``/``IF`` on INT/REAL/BOOL data, assignments,
-calls of the file's own subroutines, ``HALT``.
+``$VEL.ORI1``/``ORI2``, ``$APO.CDIS``, ``$ACC.CP``/``ORI1``/``ORI2``, ``$ACC_AXIS[i]``, ``$LOAD.M``/
+``CM``/``J`` (stated, not modelled), ``PTP``/``LIN``/``CIRC`` to data or literals with ``C_DIS``,
+``$OUT[n] = TRUE|FALSE``, ``WAIT SEC``, ``WAIT FOR [NOT] $IN[n]``, ``FOR … TO … [STEP …] … ENDFOR``,
+``WHILE``/``IF`` on INT/REAL/BOOL data, assignments, calls of the file's own subroutines, ``HALT``.
 
-Executed like :mod:`.rapid` (loops unrolled, calls inlined), each step with its file and line;
-anything else raises :class:`~olpsim.codegen.model.ProgramReadError` naming file:line.
+Executed like :mod:`..rapid.reader` (loops unrolled, calls inlined), each step with its file and line
+and every value the program states of it: a PTP's ``$VEL_AXIS`` (``joint_pct``) and ``$ACC_AXIS[1..6]``
+(``speed_data``, percent, 0: not set); a LIN's or CIRC's ``$VEL.CP`` (``tcp``), ``$VEL.ORI1``
+(``orientation``), ``$ACC.CP`` (``acceleration``) and ``$VEL.ORI2``, ``$ACC.ORI1``, ``$ACC.ORI2``
+(``speed_data``, rad/s and rad/s^2, 0: not set); ``C_DIS`` with ``$APO.CDIS`` (``zone``); each
+point's Status and Turn (``Pose.config`` = ``(S, T)``, :meth:`.post.KrlPost.config_of`). External-axis
+values other than 0 are refused naming the line that gives them; a UTF-8 byte-order mark at the
+start of a file is read through (docs/krl.md §1); anything else raises
+:class:`~olpsim.codegen.model.ProgramReadError` naming file:line and what stands there.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from typing import Any
@@ -24,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from ... import conventions as cv
+from ... import spatial as sp
 from .. import model as limits
 from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
@@ -48,29 +58,56 @@ def _struct(text: str, where: str) -> dict[str, float]:
     if re.match(r"^[A-Za-z0-9_]+\s*:", body):  # {E6POS: X 1, ...}: the type prefix
         body = body.split(":", 1)[1]
     for part in body.split(","):
-        f = re.fullmatch(rf"\s*([A-Za-z][A-Za-z0-9]*)\s+({_NUM})\s*", part)
+        f = re.fullmatch(rf"\s*([A-Za-z][A-Za-z0-9]*)\s+(?:({_NUM})|'B([01]{{1,16}})')\s*", part)
         if not f:
             raise ProgramReadError(f"{where}: {part.strip()[:30]!r} is not a field NAME value")
-        v = float(f.group(2))
+        key = f.group(1).upper()
+        if f.group(3) is not None:  # S 'B010': a binary literal, as KUKA's editor may write Status and Turn
+            if key not in ("S", "T"):
+                raise ProgramReadError(f"{where}: {key} 'B{f.group(3)}': a binary literal is read for S and T only")
+            v = float(int(f.group(3), 2))
+        else:
+            v = float(f.group(2))
         if abs(v) > limits.MAX_NUMBER:
             raise ProgramReadError(f"{where}: {f.group(2)[:30]}: a number beyond {limits.MAX_NUMBER:g}")
-        out[f.group(1).upper()] = v
+        if key in out:
+            raise ProgramReadError(f"{where}: the field {key} twice")
+        out[key] = v
     return out
 
 
+#: The scalar system variables the reader takes (a move hands on those that apply to it).
+_SCALARS = ("$VEL.CP", "$VEL.ORI1", "$VEL.ORI2", "$ACC.CP", "$ACC.ORI1", "$ACC.ORI2", "$APO.CDIS", "$LOAD.M")
+#: Approximation criteria other than the distance one, refused by name.
+_OTHER_APPROX = ("C_PTP", "C_ORI", "C_VEL", "C_SPL")
+#: A UTF-8 byte-order mark at the start of a file, as decoded text (and as latin-1 shows its bytes).
+BOMS = ("\ufeff", "\xef\xbb\xbf")
+
+
+def unmarked(text: str) -> str:
+    """``text`` without a UTF-8 byte-order mark at its start (WorkVisual and the controller save
+    files with or without one: docs/krl.md §1)."""
+    for bom in BOMS:
+        if text.startswith(bom):
+            return text[len(bom):]
+    return text
+
+
 class _Machine:
-    def __init__(self, src: str, dat: str | None, src_name: str, dat_name: str):
+    def __init__(self, src: str, dat: str | None, src_name: str, dat_name: str, max_steps: int = limits.MAX_STEPS):
         self.src_name, self.dat_name = src_name, dat_name
+        self.max_steps = max_steps
         self.data: dict[str, tuple[str, object, Where]] = {}  # NAME -> (type, value, where)
         self.steps: list[Step] = []
-        self.tools: dict[str, np.ndarray | None] = {}
-        self.frames: dict[str, np.ndarray | None] = {}
-        self.tool: str | None = None
+        self.tools: dict[str, ToolData] = {}
+        self.frames: dict[str, FrameData] = {}
+        self.tool: ToolData | None = None  # $TOOL as set (no load)
         self.base: str | None = None
         self.vel_axis: dict[int, float] = {}
-        self.vel_cp: float | None = None
-        self.vel_ori: float | None = None
-        self.cdis: float | None = None
+        self.acc_axis: dict[int, float] = {}
+        self.sys: dict[str, float] = {}  # _SCALARS as set
+        self.cm: dict[str, float] | None = None  # $LOAD.CM
+        self.inertia: dict[str, float] | None = None  # $LOAD.J
         self.budget = 0
         self.depth = 0
         if dat is not None:
@@ -86,10 +123,12 @@ class _Machine:
         lines = [(i, _strip(s)) for i, s in enumerate(text.splitlines(), 1)]
         lines = [(i, s) for i, s in lines if s and not s.startswith("&")]
         f = self.dat_name
-        if not lines or not re.fullmatch(rf"DEFDAT\s+{_ID}(\s+PUBLIC)?", lines[0][1], re.I):
-            raise self.err(f, lines[0][0] if lines else 1, "a data list starts with DEFDAT name")
+        if not lines:
+            raise self.err(f, 1, "the data list is empty (no DEFDAT name)")
+        if not re.fullmatch(rf"DEFDAT\s+{_ID}(\s+PUBLIC)?", lines[0][1], re.I):
+            raise self.err(f, lines[0][0], f"{_shown(lines[0][1])}: a data list starts with DEFDAT name [PUBLIC]")
         if lines[-1][1].upper() != "ENDDAT":
-            raise self.err(f, lines[-1][0], "the data list does not end with ENDDAT")
+            raise self.err(f, lines[-1][0], f"{_shown(lines[-1][1])}: the data list does not end with ENDDAT")
         for i, s in lines[1:-1]:
             if re.match(r"EXT\s|EXTFCT\s|ENUM\s|STRUC\s", s, re.I):
                 raise self.err(f, i, f"{s[:30]!r}: external declarations and types are outside the subset")
@@ -130,7 +169,7 @@ class _Machine:
             if not m:
                 if re.match(r"(GLOBAL\s+)?DEFFCT\s", s, re.I):
                     raise self.err(f, i, "DEFFCT (a function) is outside the KRL subset olpsim reads")
-                raise self.err(f, i, f"{s[:40]!r}: expected DEF name( ) (a subroutine with parameters is outside "
+                raise self.err(f, i, f"{_shown(s)}: expected DEF name( ) (a subroutine with parameters is outside "
                                      "the subset)")
             body: list[tuple[int, str]] = []
             k += 1
@@ -142,7 +181,7 @@ class _Machine:
             k += 1
             self.routines[m.group(1).upper()] = (i, body)
         if not self.routines:
-            raise ProgramReadError(f"{f}: no DEF")
+            raise ProgramReadError(f"{f}:1: the file holds no DEF name( ) (it is empty or comments only)")
 
     # --- expressions (INT, REAL, BOOL) ------------------------------------------------------
     def expr(self, text: str, file: str, i: int) -> object:
@@ -282,7 +321,7 @@ class _Machine:
         while k < b:
             i, s = body[k]
             self.budget += 1
-            if self.budget > 10 * limits.MAX_STEPS or len(self.steps) > limits.MAX_STEPS:
+            if self.budget > 10 * self.max_steps or len(self.steps) > self.max_steps:
                 raise self.err(self.src_name, i, "the program runs too long for the reader to unroll")
             u = s.upper()
             word = u.split()[0]
@@ -311,7 +350,7 @@ class _Machine:
                 cond = s[5:].strip()
                 while self._bool(self.expr(cond, f, i), i):
                     self.budget += 1
-                    if self.budget > 10 * limits.MAX_STEPS:
+                    if self.budget > 10 * self.max_steps:
                         raise self.err(f, i, "the loop runs too long for the reader to unroll")
                     self.block(body, k + 1, end)
                 k = end + 1
@@ -353,9 +392,14 @@ class _Machine:
             return
         if u == "HALT":  # the operator restarts
             return
-        m = re.fullmatch(r"(PTP|LIN|CIRC)\s+(.+?)(\s+C_DIS)?", s, re.I)
+        m = re.fullmatch(r"(PTP|LIN|CIRC)\s+(.+?)(?:\s+(C_[A-Z]+))?", s, re.I)
         if m:
-            self.move(at, m.group(1).upper(), m.group(2), bool(m.group(3)))
+            approx = (m.group(3) or "").upper()
+            if approx and approx != "C_DIS":
+                what = f"{m.group(3)}: approximation other than C_DIS" if approx in _OTHER_APPROX else \
+                    f"{m.group(3)}: not an approximation olpsim reads"
+                raise self.err(f, i, f"{what} (olpsim reads the distance criterion, C_DIS with $APO.CDIS)")
+            self.move(at, m.group(1).upper(), m.group(2), bool(approx))
             return
         m = re.fullmatch(r"WAIT\s+SEC\s+(.+)", s, re.I)
         if m:
@@ -398,64 +442,105 @@ class _Machine:
     def system(self, at: Where, name: str, index: str | None, value: str) -> None:
         f, i = at.file, at.line
         if name in ("$TOOL", "$BASE"):
-            m = re.fullmatch(r"(TOOL_DATA|BASE_DATA)\[(\d{1,6})\]", value, re.I)
-            if m:
-                if (m.group(1).upper() == "TOOL_DATA") != (name == "$TOOL"):
-                    raise self.err(f, i, f"{name} = {value}: the wrong kind of data")
-                key = f"{m.group(1).upper()}[{m.group(2)}]"
-                self._record(self.tools if name == "$TOOL" else self.frames, key, None, at)
+            self.frame_set(at, name, value)
+            return
+        if name in ("$VEL_AXIS", "$ACC_AXIS") and index is not None:
+            k = int(index)
+            if not 1 <= k <= 6:
+                raise self.err(f, i, f"{name}[{index}]: an axis other than A1..A6 (external axes are not modelled)")
+            (self.vel_axis if name == "$VEL_AXIS" else self.acc_axis)[k] = self._num(self.expr(value, f, i), i)
+            return
+        if index is None and name in _SCALARS:
+            self.sys[name] = self._num(self.expr(value, f, i), i)
+            return
+        if index is None and name in ("$LOAD.CM", "$LOAD.J"):
+            fr = self._struct_value(value, at, "FRAME" if name == "$LOAD.CM" else "")
+            want = set("XYZABC") if name == "$LOAD.CM" else set("XYZ")
+            if set(fr) != want:
+                raise self.err(f, i, f"{name} = {_shown(value)}: {name} has {', '.join(sorted(want))}")
+            if name == "$LOAD.CM":
+                self.cm = fr
             else:
-                if value.startswith("{"):
-                    fr = _struct(value, f"{f}:{i}")
-                else:
-                    d = self.data.get(value.upper())
-                    if d is None or d[0] != "FRAME":
-                        raise self.err(f, i, f"{name} = {value[:30]}: a FRAME literal, FRAME data or "
-                                             f"{'TOOL' if name == '$TOOL' else 'BASE'}_DATA[n] is what the reader "
-                                             "takes")
-                    fr = d[1]  # type: ignore[assignment]
-                T = self._frame_pose(fr, at)
-                key = f"{name} ({at})"
-                table = self.tools if name == "$TOOL" else self.frames
-                for k, v in table.items():  # the same value set again: the same frame
-                    if v is not None and np.allclose(v, T, atol=1e-9):
-                        key = k
-                        break
-                self._record(table, key, T, at)
-            if name == "$TOOL":
-                self.tool = key
-            else:
-                self.base = key
+                self.inertia = fr
             return
-        if name == "$VEL_AXIS" and index is not None:
-            self.vel_axis[int(index)] = self._num(self.expr(value, f, i), i)
+        if index is None and name == "$LOAD":
+            if not re.fullmatch(r"LOAD_DATA\[\d{1,6}\]", value, re.I):
+                raise self.err(f, i, f"$LOAD = {_shown(value)}: the reader takes LOAD_DATA[n] or $LOAD.M, $LOAD.CM, "
+                                     "$LOAD.J")
+            self.sys.pop("$LOAD.M", None)
+            self.cm = self.inertia = None  # the controller's load data: not stated in the program
             return
-        if name == "$VEL.CP":
-            self.vel_cp = self._num(self.expr(value, f, i), i)
-            return
-        if name in ("$VEL.ORI1", "$VEL.ORI2"):
-            self.vel_ori = self._num(self.expr(value, f, i), i) if name == "$VEL.ORI1" else self.vel_ori
-            return
-        if name == "$APO.CDIS":
-            self.cdis = self._num(self.expr(value, f, i), i)
-            return
-        if name.startswith(("$ACC", "$LOAD")) or name in ("$BWDSTART", "$ADVANCE"):
-            return  # accelerations and the load: not modelled (docs/verify_program.md)
-        raise self.err(f, i, f"{name}: a system variable outside the KRL subset olpsim reads")
+        if index is None and name in ("$BWDSTART", "$ADVANCE"):
+            return  # no motion of their own (docs/verify_program.md)
+        shown = f"{name}[{index}]" if index is not None else name
+        raise self.err(f, i, f"{shown}: a system variable outside the KRL subset olpsim reads")
 
-    def _frame_pose(self, fr: dict[str, float], at: Where) -> np.ndarray:
-        if set(fr) - set("XYZABC") or not set("XYZABC") <= set(fr):
-            raise self.err(at.file, at.line, "a FRAME has X, Y, Z, A, B, C")
+    def _struct_value(self, value: str, at: Where, type_: str) -> dict[str, float]:
+        """A structure literal, or data of type ``type_`` (FRAME) by name."""
+        if value.startswith("{"):
+            return _struct(value, str(at))
+        d = self.data.get(value.upper())
+        if not type_ or d is None or d[0] != type_ or d[1] is None:
+            raise self.err(at.file, at.line, f"{_shown(value)}: a structure literal {{...}}"
+                                             f"{' or ' + type_ + ' data of this program' if type_ else ''} is what "
+                                             "the reader takes here")
+        return dict(d[1])  # type: ignore[call-overload]
+
+    def frame_set(self, at: Where, name: str, value: str) -> None:
+        """``$TOOL`` or ``$BASE``: a FRAME literal, FRAME data, or ``TOOL_DATA[n]``/``BASE_DATA[n]`` (the
+        controller's, by number)."""
+        f, i = at.file, at.line
+        tool = name == "$TOOL"
+        m = re.fullmatch(r"(TOOL_DATA|BASE_DATA)\[(\d{1,6})\]", value, re.I)
+        if m:
+            if (m.group(1).upper() == "TOOL_DATA") != tool:
+                raise self.err(f, i, f"{name} = {value}: the wrong kind of data")
+            key, T, number = f"{m.group(1).upper()}[{m.group(2)}]", None, int(m.group(2))
+        else:
+            if not value.startswith("{") and (value.upper() not in self.data or self.data[value.upper()][0] != "FRAME"):
+                raise self.err(f, i, f"{name} = {_shown(value)}: a FRAME literal, FRAME data or "
+                                     f"{'TOOL' if tool else 'BASE'}_DATA[n] is what the reader takes")
+            fr = self._struct_value(value, at, "FRAME")
+            key = name if value.startswith("{") else value.upper()
+            T, number = self._frame_pose(fr, at, name), None
+        if tool:
+            self.tool = ToolData(key, T, number=number)
+        else:
+            self.base = _named(self.frames, FrameData(key, T, number=number))
+
+    def _frame_pose(self, fr: dict[str, float], at: Where, what: str = "a FRAME") -> np.ndarray:
+        if set(fr) != set("XYZABC"):
+            extra = sorted(set(fr) - set("XYZABC"))
+            ext = [k for k in extra if re.fullmatch(r"E\d", k)]
+            if ext:
+                raise self.err(at.file, at.line, f"{what}: external axis {ext[0]} in a FRAME: external axes are not "
+                                                 "modelled")
+            raise self.err(at.file, at.line, f"{what}: a FRAME has X, Y, Z, A, B, C"
+                                             f"{' (not ' + ', '.join(extra) + ')' if extra else ''}")
         return cv.pose_from_kuka([fr["X"], fr["Y"], fr["Z"]], [fr["A"], fr["B"], fr["C"]])
 
-    def _record(self, table: dict, key: str, T, at: Where) -> None:
-        if key not in table:
-            table[key] = T
+    def current_tool(self, at: Where) -> str:
+        """The tool of a move: ``$TOOL`` with the ``$LOAD`` in force, named as the program sets it."""
+        t = self.tool
+        assert t is not None
+        mass, cog, inertia = self.sys.get("$LOAD.M"), None, None
+        if self.inertia is not None and self.cm is None:
+            raise self.err(at.file, at.line, "$LOAD.J without $LOAD.CM: the axes of the load's inertia are not known")
+        if self.cm is not None:
+            cm = self.cm
+            cog = (cm["X"] / 1000.0, cm["Y"] / 1000.0, cm["Z"] / 1000.0)
+            R = cv.pose_from_kuka([0.0, 0.0, 0.0], [cm["A"], cm["B"], cm["C"]])[:3, :3]
+            q = sp.matrix_to_quat(R)
+            q = q if q[0] >= 0 else -q
+            j = (self.inertia["X"], self.inertia["Y"], self.inertia["Z"]) if self.inertia is not None else ()
+            inertia = tuple(round(float(v), 12) for v in (*q, *j))
+        return _named(self.tools, ToolData(t.name, t.T_F_T, mass, cog, inertia, number=t.number))
 
-    def point(self, text: str, at: Where) -> tuple[str, dict[str, float], Where | None]:
+    def point(self, text: str, at: Where) -> tuple[str, dict[str, float], Where]:
+        """A move's point: (its name, "" inline; its fields; the line that gives its value)."""
         text = text.strip()
         if text.startswith("{"):
-            return "", _struct(text, str(at)), None
+            return "", _struct(text, str(at)), at
         name = text.upper()
         d = self.data.get(name)
         if d is None or d[0] not in _POS_TYPES or d[1] is None:
@@ -467,28 +552,42 @@ class _Machine:
         f, i = at.file, at.line
         zone = None
         if cdis:
-            if self.cdis is None:
+            if "$APO.CDIS" not in self.sys:
                 raise self.err(f, i, "C_DIS before $APO.CDIS: the corner distance is not known")
-            zone = self.cdis / 1000.0
+            zone = self.sys["$APO.CDIS"] / 1000.0
         if self.tool is None:
             raise self.err(f, i, f"{op} before $TOOL is set: the active tool is not known")
         parts = [p for p in re.split(r",(?![^{]*\})", args)]
         if (op == "CIRC") != (len(parts) == 2) or len(parts) > 2:
-            raise self.err(f, i, f"{op} {args[:30]}: {'CIRC aux, end' if op == 'CIRC' else op + ' point'}")
+            raise self.err(f, i, f"{_shown(args)}: {'CIRC aux, end' if op == 'CIRC' else op + ' point'} is what "
+                                 "the reader takes")
         points = [self.point(p, at) for p in parts]
-        pct = set(self.vel_axis.values())
-        if op == "PTP" and len(pct) > 1:
-            raise self.err(f, i, "PTP with different $VEL_AXIS per axis: not modelled")
-        common: dict[str, Any] = dict(tool=self.tool, zone=zone, joint_pct=pct.pop() if pct else None,
-                      tcp=self.vel_cp, orientation=math.radians(self.vel_ori) if self.vel_ori else None)
+        for name, fields, declared in points:
+            _no_external_axes(name, fields, declared)
+        common: dict[str, Any] = dict(tool=self.current_tool(at), zone=zone)
+        if op == "PTP":
+            pct = set(self.vel_axis.values())
+            if len(pct) > 1:
+                raise self.err(f, i, "PTP with different $VEL_AXIS per axis: not modelled")
+            acc = tuple(self.acc_axis.get(k, 0.0) for k in range(1, 7)) if self.acc_axis else ()
+            common.update(joint_pct=pct.pop() if pct else None, speed_data=acc)
+        else:
+            sys = self.sys
+            rest = [sys.get(k) for k in ("$VEL.ORI2", "$ACC.ORI1", "$ACC.ORI2")]
+            common.update(tcp=sys.get("$VEL.CP"), acceleration=sys.get("$ACC.CP"),
+                          orientation=math.radians(sys["$VEL.ORI1"]) if "$VEL.ORI1" in sys else None,
+                          speed_data=tuple(math.radians(v or 0.0) for v in rest) if any(v is not None for v in rest)
+                          else ())
         name, fields, declared = points[-1]
         if {"A1", "A2", "A3", "A4", "A5", "A6"} <= set(fields):
             if op != "PTP":
-                raise self.err(f, i, f"{op} to axis values")
+                raise self.err(f, i, f"{op} to axis values ({name or 'an inline E6AXIS'}): KRL moves to axis values "
+                                     "with PTP only")
             q = tuple(math.radians(fields[f"A{k}"]) for k in range(1, 7))
+            if self.base is None:
+                self.frames.setdefault("$ROBROOT", FrameData("$ROBROOT", np.eye(4)))
             self.steps.append(Move(at, "MoveAbsJ", frame=self.base or "$ROBROOT", joints=q, check_config=False,
                                    **common))
-            self.frames.setdefault(self.base or "$ROBROOT", np.eye(4) if self.base is None else None)
             return
         if self.base is None:
             raise self.err(f, i, f"{op} to a Cartesian point before $BASE is set: the active base is not known")
@@ -497,26 +596,67 @@ class _Machine:
         self.steps.append(Move(at, kind, frame=self.base, target=poses[-1], via=poses[0] if op == "CIRC" else None,
                                check_config=op == "PTP", **common))
 
-    def _pose(self, p: tuple[str, dict[str, float], Where | None], at: Where) -> Pose:
+    def _pose(self, p: tuple[str, dict[str, float], Where], at: Where) -> Pose:
         name, fr, declared = p
         if not set("XYZABC") <= set(fr):
             raise self.err(at.file, at.line, f"{name or 'the point'}: X, Y, Z, A, B, C are needed (a partial "
                                              "point is outside the subset)")
         T = cv.pose_from_kuka([fr["X"], fr["Y"], fr["Z"]], [fr["A"], fr["B"], fr["C"]])
+        for k in ("S", "T"):
+            if k in fr and (fr[k] != int(fr[k]) or fr[k] < 0):
+                raise ProgramReadError(f"{declared}: {name or 'the point'}: {k} {fr[k]:g}: Status and Turn are whole "
+                                       "numbers from 0")
         cfg = (int(fr["S"]), int(fr["T"])) if "S" in fr and "T" in fr else None
         return Pose(T, cfg, name, declared)
 
 
-def read_krl(src: str, dat: str | None, src_name: str = "PROG.src", dat_name: str = "PROG.dat") -> ProgramFile:
-    """The steps a KRL program runs (see the module docstring); ``dat``: its data list, or None."""
-    m = _Machine(src, dat, src_name, dat_name)
+def _shown(text: str) -> str:
+    """A line as a message quotes it: its first 40 characters."""
+    return repr(text[:40])
+
+
+def _no_external_axes(name: str, fields: dict[str, float], declared: Where) -> None:
+    """External-axis values E1..E6 other than 0 are refused naming the line that gives them: olpsim does
+    not model external axes, and dropping a value would verify another motion (issue 29)."""
+    for k in sorted(fields):
+        if re.fullmatch(r"E\d{1,2}", k) and fields[k] != 0.0:
+            raise ProgramReadError(f"{declared}: {name or 'the point'}: external axis {k} = {fields[k]:g}: external "
+                                   "axes are not modelled (olpsim reads 0 for E1..E6 only)")
+
+
+def _named(table: dict, item):
+    """The name of ``item`` (a :class:`ToolData` or :class:`FrameData`) in ``table``: its own name when
+    that is free or holds the same values, else the name with ``#2``, ``#3``, ... (the program sets
+    ``$TOOL`` or ``$BASE`` to another value): each distinct value is one tool or frame."""
+    k = 1
+    while True:
+        key = item.name if k == 1 else f"{item.name}#{k}"
+        have = table.get(key)
+        if have is None:
+            table[key] = dataclasses.replace(item, name=key)
+            return key
+        if _same_values(have, item):
+            return key
+        k += 1
+
+
+def _same_values(a, b) -> bool:
+    fields = [f.name for f in dataclasses.fields(a) if f.name != "name"]
+    for f in fields:
+        x, y = getattr(a, f), getattr(b, f)
+        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+            if x is None or y is None or not np.allclose(x, y, atol=1e-12):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def read_krl(src: str, dat: str | None, src_name: str = "PROG.src", dat_name: str = "PROG.dat",
+             max_steps: int = limits.MAX_STEPS) -> ProgramFile:
+    """The steps a KRL program runs (see the module docstring); ``dat``: its data list, or None; at
+    most ``max_steps`` of them. A UTF-8 byte-order mark at the start of either file is read through."""
+    m = _Machine(unmarked(src), unmarked(dat) if dat is not None else None, src_name, dat_name, max_steps)
     first = next(iter(m.routines))
     m.run(first)
-    return ProgramFile(first, "krl", src_name, tuple(ToolData(k, T, number=_number_of(k)) for k, T in m.tools.items()),
-                       tuple(FrameData(k, T, number=_number_of(k)) for k, T in m.frames.items()), tuple(m.steps))
-
-
-def _number_of(name: str) -> int | None:
-    """n of ``TOOL_DATA[n]`` / ``BASE_DATA[n]``, the tool and base numbers of the controller."""
-    m = re.fullmatch(r"(?:TOOL_DATA|BASE_DATA)\[(\d{1,6})\]", name, re.I)
-    return int(m.group(1)) if m else None
+    return ProgramFile(first, "krl", src_name, tuple(m.tools.values()), tuple(m.frames.values()), tuple(m.steps))

@@ -1,4 +1,6 @@
-"""KUKA KRL (issue 17): the KR 6 R900 sixx's flange frame, Status and Turn, and the .src/.dat post.
+"""KUKA KRL (issue 17): the KR 6 R900 sixx's flange frame, Status and Turn, and the .src/.dat post,
+on the bundled kuka_pick cell and on synthetic jobs with what the example does not use (two frames,
+nested loops, a wait's time-out, short dwells). Every field's edit: test_krl_fields.py.
 
 Status/Turn definitions and their sources: docs/krl.md §3.
 """
@@ -16,6 +18,7 @@ from hypothesis import strategies as st
 from olpsim import conventions as cv
 from olpsim.cli import main
 from olpsim.codegen import job_from_report, post_for, render
+from olpsim.codegen.krl.reader import read_krl
 from olpsim.errors import InputError
 from olpsim.ik import elbow_boundary_q3, solve
 from olpsim.ik.select import branch_of
@@ -26,7 +29,7 @@ from olpsim.scene import load_cell
 
 from _robots import OPW_KRL
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}
 KUKA = "kuka_kr6_r900"
 
@@ -141,39 +144,36 @@ def _tamper(files, name, old, new, count=1):
     return out
 
 
+def _codes(job, files) -> list[str]:
+    return [d.code for d in post_for("krl").compare(job, files)]
+
+
 def test_compare_finds_wrong_status_turn_pose_and_frames(job):
-    post = post_for("krl")
     files = render(job)
     dat = files["KUKAPICK.dat"]
     line = next(s for s in dat.splitlines() if s.startswith("DECL E6POS XP0002"))
     s_val = line.split(",S ")[1].split(",")[0]
     t_val = line.split(",T ")[1].split(",")[0]
-    wrong = line.replace(f",S {s_val},", f",S {int(s_val) ^ 1},")
-    assert any("S " in p and "differ from the verified branch" in p
-               for p in post.compare(job, _tamper(files, "KUKAPICK.dat", line, wrong)))
-    wrong = line.replace(f",T {t_val},", f",T {int(t_val) ^ 32},")
-    problems = post.compare(job, _tamper(files, "KUKAPICK.dat", line, wrong))
-    assert any("differ from the verified branch" in p for p in problems)
-    wrong = line.replace("X ", "X 1", 1)
-    assert any("from the verified pose" in p for p in post.compare(job, _tamper(files, "KUKAPICK.dat", line, wrong)))
-    problems = post.compare(job, _tamper(files, "KUKAPICK.src", "$BASE = {X 420", "$BASE = {X 421"))
-    assert any("$BASE" in p for p in problems)
-    problems = post.compare(job, _tamper(files, "KUKAPICK.src", "Z 110.0000", "Z 111.0000"))
-    assert any("$TOOL" in p for p in problems)
-    problems = post.compare(job, _tamper(files, "KUKAPICK.src", "$APO.CDIS = 5", "$APO.CDIS = 6"))
-    assert any("$APO.CDIS" in p for p in problems)
+    assert "config" in _codes(job, _tamper(files, "KUKAPICK.dat", line, line.replace(f",S {s_val},",
+                                                                                       f",S {int(s_val) ^ 1},")))
+    assert "config" in _codes(job, _tamper(files, "KUKAPICK.dat", line, line.replace(f",T {t_val},",
+                                                                                       f",T {int(t_val) ^ 32},")))
+    assert "target" in _codes(job, _tamper(files, "KUKAPICK.dat", line, line.replace("X ", "X 1", 1)))
+    assert "frame.T_R_B" in _codes(job, _tamper(files, "KUKAPICK.src", "$BASE = {X 420", "$BASE = {X 421"))
+    assert "tool.T_F_T" in _codes(job, _tamper(files, "KUKAPICK.src", "Z 110.0000", "Z 111.0000"))
+    assert "zone" in _codes(job, _tamper(files, "KUKAPICK.src", "$APO.CDIS = 5", "$APO.CDIS = 6"))
     lf = {k: v.replace("\r\n", "\n") for k, v in files.items()}
-    assert any("CRLF" in p for p in post.compare(job, lf))
+    assert _codes(job, lf) == ["file", "file"]
 
 
 def test_reader_names_a_line_outside_the_subset():
-    post = post_for("krl")
-    with pytest.raises(InputError, match="line 2"):
-        post.read("DEF X( )\r\nSPTP XP1\r\nEND\r\n")
-    with pytest.raises(InputError, match="does not end with ENDDAT"):
-        post.read("DEFDAT X PUBLIC\r\n")
+    with pytest.raises(InputError, match=r"^X\.src:2: 'SPTP XP1'"):
+        read_krl("DEF X( )\r\nSPTP XP1\r\nEND\r\n", None, "X.src", "X.dat")
+    with pytest.raises(InputError, match=r"^X\.dat:1: 'DEFDAT X PUBLIC': the data list does not end with ENDDAT"):
+        read_krl("DEF X( )\r\nEND\r\n", "DEFDAT X PUBLIC\r\n", "X.src", "X.dat")
     with pytest.raises(InputError, match="declared twice"):
-        post.read("DEFDAT X PUBLIC\r\nDECL E6AXIS A={A1 0}\r\nDECL E6AXIS a={A1 0}\r\nENDDAT\r\n")
+        read_krl("DEF X( )\r\nEND\r\n", "DEFDAT X PUBLIC\r\nDECL E6AXIS A={A1 0}\r\nDECL E6AXIS a={A1 0}\r\nENDDAT\r\n",
+                 "X.src", "X.dat")
 
 
 def test_names_are_krl_identifiers():
@@ -218,3 +218,127 @@ def test_a_fault_cell_fails_the_same_way_on_the_kuka(capsys):
     assert {f.kind.value for f in report.findings} == {"joint_limit"}
     assert main(["verify", str(cell_dir), "--robot", KUKA, "--no-replay"]) != 0
     assert "joint_a3" in capsys.readouterr().out
+
+
+# --- synthetic jobs: two frames, nested loops, waits -------------------------------------------
+
+DOWN = np.diag([1.0, -1.0, -1.0])
+
+
+def synthetic_job(waits=(), timeout=None, outer=2, inner=3):
+    """home; in ``outer`` cycles: a joint move and a linear one in frame_a, an arc in frame_b, then
+    ``inner`` cycles of IO and waits; home."""
+    import datetime as dt
+
+    from olpsim import spatial as sp
+    from olpsim.codegen import Job, ToolLoad
+    from olpsim.ik.program import solve_program
+    from olpsim.plan import ir
+
+    spec = load_robot(KUKA)
+    tool = sp.pose(None, [0, 0, 0.1])
+    Ta, Tb = sp.pose(None, [0.45, -0.1, 0.3]), sp.pose(None, [0.45, 0.1, 0.3])
+
+    def tgt(frame, dx, dy, dz=0.0):
+        return ir.Target(frame, sp.pose(DOWN, np.array([dx, dy, dz]) / 1000.0))
+
+    s = ir.Speed(joint_pct=25.0, tcp=0.12)
+    io = (ir.SetDO("step_1", 3, True, "A"), ir.WaitDI("step_1", 4, False, timeout),
+          *[ir.Wait("step_1", w) for w in waits], ir.SetDO("step_1", 3, False, "B"))
+    body = (
+        ir.MoveJ("step_1", tgt("frame_a", 0, 0, 50), s, ir.Zone(False, 0.004), label="approach"),
+        ir.MoveL("step_1", tgt("frame_a", 0, 0), s, label="target"),
+        ir.Loop(inner, io),
+        ir.MoveJ("path_2", tgt("frame_b", 40, 0), s, label="entry"),
+        ir.MoveC("path_2", tgt("frame_b", 0, 40), tgt("frame_b", -40, 0), s, label="arc"),
+    )
+    home = tuple(np.radians([0, -90, 90, 0, 30, 0]))
+    prog = ir.Program("SYNTH", spec.name, ir.ro(tool), (("frame_a", ir.ro(Ta)), ("frame_b", ir.ro(Tb))),
+                      (ir.MoveJ("home", None, s, joints=home, label="home"), ir.Loop(outer, body),
+                       ir.MoveJ("home", None, s, joints=home, label="home")), home)
+    solved = solve_program(prog, spec)
+    assert all(m.joints is not None for m in solved.motions)
+    return Job(solved, spec, ToolLoad("torch", tool, 1.5, (0.0, 0.0, 40.0)),
+               dt.datetime(2024, 1, 2, 3, 4, tzinfo=dt.timezone.utc), {m.number: 1.0 for m in solved.motions},
+               "synthetic", "olpsim test")
+
+
+def test_two_frames_and_nested_loops_read_back_clean():
+    job = synthetic_job(waits=(0.25, 0.0015))
+    files = render(job)
+    assert post_for("krl").compare(job, files) == []
+    src = files["SYNTH.src"]
+    assert "DECL INT CYCLE\r\nDECL INT CYCLE2\r\n" in src and "FOR CYCLE2 = 1 TO 3" in src
+    assert "WAIT SEC 0.250" in src and "WAIT SEC 0.002" in src  # 1.5 ms: written as the read-back holds it
+    prog = post_for("krl").read_program(files)
+    assert [f.name for f in prog.frames] == ["$ROBROOT", "$BASE", "$BASE#2"]
+    assert len(prog.moves) == 2 + 2 * 4
+    assert [m.frame for m in prog.moves[1:5]] == ["$BASE", "$BASE", "$BASE#2", "$BASE#2"]
+    assert [m.check_config for m in prog.moves[1:5]] == [True, False, True, False]
+
+
+@pytest.mark.parametrize(("old", "new", "code"), [
+    ("FOR CYCLE2 = 1 TO 3", "FOR CYCLE2 = 1 TO 2", "step"),
+    ("FOR CYCLE = 1 TO 2", "FOR CYCLE = 1 TO 1", "missing"),
+    ("WAIT FOR NOT $IN[4]", "WAIT FOR $IN[4]", "value"),
+    ("WAIT SEC 0.250", "WAIT SEC 0.200", "wait"),
+    ("  LIN XP", "  PTP XP", "kind"),
+])
+def test_an_edit_of_the_synthetic_program_is_a_difference(old, new, code):
+    job = synthetic_job(waits=(0.25,))
+    files = render(job)
+    assert code in _codes(job, _tamper(files, "SYNTH.src", old, new))
+
+
+def test_the_second_frame_edited_is_named():
+    """Both frames are compared: an edit of the second $BASE names the frame's pose."""
+    job = synthetic_job()
+    files = render(job)
+    src = files["SYNTH.src"]
+    second = [s.strip() for s in src.splitlines() if s.strip().startswith("$BASE")][1]
+    assert "frame.T_R_B" in _codes(job, _tamper(files, "SYNTH.src", second, second.replace("Y 100.0000", "Y 101.0000")))
+
+
+def test_a_wait_with_a_time_out_and_a_dwell_below_a_millisecond_are_refused():
+    """KRL's WAIT FOR has no time-out; WAIT SEC is written with 3 decimals (issue 28: refused, not
+    written as something else)."""
+    from olpsim.codegen import CodegenError
+
+    with pytest.raises(CodegenError, match=r"time-out"):
+        render(synthetic_job(timeout=2.0))
+    with pytest.raises(CodegenError, match=r"0\.0004 s would be written as WAIT SEC 0"):
+        render(synthetic_job(waits=(0.0004,)))
+
+
+def _cell_with(tmp_path, old, new):
+    import shutil
+
+    d = tmp_path / "cell"
+    shutil.copytree(ROOT / "examples" / "kuka_pick", d)
+    toml = (d / "cell.toml").read_text()
+    assert old in toml
+    (d / "cell.toml").write_text(toml.replace(old, new, 1))
+    return d
+
+
+@pytest.mark.parametrize(("old", "new", "key"), [
+    ("wait_s = 0.5", "wait_s = 0.0004", "operations.A.wait_s"),
+    ("joint_speed_pct = 30", "joint_speed_pct = 12.5", "motion.joint_speed_pct"),
+    ('frame = "frame_table"', 'frame = "frame_table"\npl_mm = [0, 5]', "program.pl_mm"),
+])
+def test_what_krl_cannot_state_is_refused_at_cell_toml(tmp_path, old, new, key):
+    from olpsim import pipeline
+
+    with pytest.raises(InputError, match=key.replace(".", r"\.")):
+        pipeline.read(_cell_with(tmp_path, old, new))
+
+
+def test_a_long_program_of_many_cycles_reads_back():
+    """The read-back raises the reader's step limit to the plan's length (ReadOptions.max_steps)."""
+    from olpsim.codegen.model import MAX_STEPS
+
+    job = synthetic_job(outer=1, inner=MAX_STEPS // 3 + 10)
+    files = render(job)
+    with pytest.raises(InputError, match="runs too long"):
+        post_for("krl").read_program(files)
+    assert post_for("krl").compare(job, files) == []

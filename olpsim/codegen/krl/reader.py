@@ -84,6 +84,10 @@ _OTHER_APPROX = ("C_PTP", "C_ORI", "C_VEL", "C_SPL")
 BOMS = ("\ufeff", "\xef\xbb\xbf")
 
 
+#: UTF-16 byte-order marks, decoded or as latin-1 shows their bytes: a file the reader does not take.
+UTF16 = ("\ufffe", "\xff\xfe", "\xfe\xff")
+
+
 def unmarked(text: str) -> str:
     """``text`` without a UTF-8 byte-order mark at its start (WorkVisual and the controller save
     files with or without one: docs/krl.md §1)."""
@@ -91,6 +95,14 @@ def unmarked(text: str) -> str:
         if text.startswith(bom):
             return text[len(bom):]
     return text
+
+
+def _text(text: str, name: str) -> str:
+    """A file's text as the reader takes it: a UTF-8 byte-order mark read through, UTF-16 refused."""
+    if text.startswith(UTF16):
+        raise ProgramReadError(f"{name}:1: a UTF-16 byte-order mark: the reader takes KRL files in ASCII, "
+                               "ANSI or UTF-8")
+    return unmarked(text)
 
 
 class _Machine:
@@ -656,7 +668,8 @@ def read_krl(src: str, dat: str | None, src_name: str = "PROG.src", dat_name: st
              max_steps: int = limits.MAX_STEPS) -> ProgramFile:
     """The steps a KRL program runs (see the module docstring); ``dat``: its data list, or None; at
     most ``max_steps`` of them. A UTF-8 byte-order mark at the start of either file is read through."""
-    m = _Machine(unmarked(src), unmarked(dat) if dat is not None else None, src_name, dat_name, max_steps)
+    m = _Machine(_text(src, src_name), _text(dat, dat_name) if dat is not None else None, src_name, dat_name,
+                 max_steps)
     first = next(iter(m.routines))
     m.run(first)
     return ProgramFile(first, "krl", src_name, tuple(m.tools.values()), tuple(m.frames.values()), tuple(m.steps))

@@ -111,7 +111,8 @@ def test_a_byte_order_mark_is_read_through(bom):
 
 
 @pytest.mark.parametrize(("src", "dat", "where", "met"), [
-    (None, "\ufffeDEFDAT SHOP PUBLIC", "SHOP.dat:1", "'\\ufffeDEFDAT SHOP PUBLIC': a data list starts with DEFDAT"),
+    (None, "\ufffeDEFDAT SHOP PUBLIC", "SHOP.dat:1", "a UTF-16 byte-order mark"),
+    (None, "\u200bDEFDAT SHOP PUBLIC", "SHOP.dat:1", "'\\u200bDEFDAT SHOP PUBLIC': a data list starts with DEFDAT"),
     (None, "DECL E6AXIS HOME", "SHOP.dat:1", "'DECL E6AXIS HOME={A1 0,A2 -90,A3 90,A4 0': a data list starts"),
     (None, "ENDDAT", "SHOP.dat:5", "'END DAT': the data list does not end with ENDDAT"),
     ("DEF SHOP( )", None, "SHOP.src:3", "'DEF SHOP(I)': expected DEF name( )"),

@@ -99,6 +99,8 @@ PICK = [
          lambda p: _moves(p)[14].via.config[0] == 3),
     Edit("line endings", ".src", "END\r\n", "END\n", "file"),
     Edit("data list name", ".dat", "DEFDAT KUKAPICK PUBLIC", "DEFDAT KUKAPIC2 PUBLIC", "file"),
+    Edit("program name", ".src", "DEF KUKAPICK( )", "DEF KUKAPIC2( )", "file", lambda p: p.name == "KUKAPIC2"),
+    Edit("loop counter", ".src", "DECL INT CYCLE\r\n", "", "unreadable"),
     Edit("a move more", ".src", "  LIN XP0003\r\n", "  LIN XP0003\r\n  LIN XP0003\r\n", "step"),
 ]
 

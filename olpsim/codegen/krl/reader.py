@@ -121,6 +121,7 @@ class _Machine:
         self.cm: dict[str, float] | None = None  # $LOAD.CM
         self.inertia: dict[str, float] | None = None  # $LOAD.J
         self.budget = 0
+        self.notes: dict[str, str] = {}  # what the program sets that verification does not model, once each
         self.depth = 0
         if dat is not None:
             self.read_dat(dat)
@@ -453,6 +454,9 @@ class _Machine:
 
     def system(self, at: Where, name: str, index: str | None, value: str) -> None:
         f, i = at.file, at.line
+        if name.startswith("$ACC"):
+            self.notes.setdefault("$ACC", f"{at}: {name} is read and not modelled: verification times every motion "
+                                          "with its own acceleration model (docs/verify_program.md §KRL)")
         if name in ("$TOOL", "$BASE"):
             self.frame_set(at, name, value)
             return
@@ -672,4 +676,5 @@ def read_krl(src: str, dat: str | None, src_name: str = "PROG.src", dat_name: st
                  max_steps)
     first = next(iter(m.routines))
     m.run(first)
-    return ProgramFile(first, "krl", src_name, tuple(m.tools.values()), tuple(m.frames.values()), tuple(m.steps))
+    return ProgramFile(first, "krl", src_name, tuple(m.tools.values()), tuple(m.frames.values()), tuple(m.steps),
+                       tuple(m.notes.values()))

@@ -149,3 +149,5 @@ def test_a_byte_order_mark_is_read_through(tmp_path):
     want = read_program(tmp_path / "plain" / "KUKAPICK.src")
     assert [(m.kind, m.at.line) for m in prog.moves] == [(m.kind, m.at.line) for m in want.moves]
     assert len(prog.moves) == 2 + 2 * 15
+    report = pipeline.verify_program(cell, tmp_path / "KUKAPICK.src", replay=False)
+    assert report.ok, report.text()

@@ -12,7 +12,6 @@ from olpsim import conventions as cv
 from olpsim.codegen import CodegenError, post_for
 from olpsim.codegen.inform.dialects import DIALECTS, dialect
 from olpsim.ik import arm_sides, elbow_boundary_q3, fk, solve, solve_opw_batch_M
-from olpsim.ik.solve import configuration_data
 from olpsim.robot import load_robot
 from olpsim.robot.pin_model import Kinematics
 
@@ -171,19 +170,19 @@ def test_motoman_bits_match_opw_slots_with_the_axis5_sign_flip(name):
 
 
 def test_configuration_data_per_language():
-    """Each language's post encodes the branch bits (what emit writes and ``olpsim ik`` prints); the
-    IK stage's configuration_data (SolvedMotion.config, for verify) agrees on the meaningful fields."""
+    """Each language's post encodes the branch bits (what emit writes and ``olpsim ik`` prints); its
+    config_of (what its reader hands on, and verify's loop check) agrees on the meaningful fields."""
     spec = load_robot("abb_irb120")
     kin = Kinematics(spec)
     post = post_for(spec.language)
     q = D([10, 20, -30, 40, 50, 60])
     sol = next(s for s in solve(spec, kin.fk(q)) if np.abs(s.joints - q).max() < 1e-9)
     assert post.configuration(spec, sol.joints, sol.branch) == {"confdata": [0, 0, 0, 0]}
-    assert configuration_data(spec, sol) == {"confdata": [0, 0, 0, 0]}
+    assert post.config_of(spec, sol.joints, sol.branch) == (0, 0, 0, 0)
     q = D([-100, 20, -85, -100, -50, 200])
     sol = next(s for s in solve(spec, kin.fk(q)) if np.abs(s.joints - q).max() < 1e-9)
     assert post.configuration(spec, sol.joints, sol.branch) == {"confdata": [-2, -2, 2, 3]}
-    assert configuration_data(spec, sol) == {"confdata": [-2, -2, 2, 3]}
+    assert post.config_of(spec, sol.joints, sol.branch) == (-2, -2, 2, 3)
     assert post.configuration(spec, sol.joints, None) == {}
     for name in OPW_INFORM:
         spec = load_robot(name)
@@ -193,7 +192,7 @@ def test_configuration_data_per_language():
         sol = next(s for s in solve(spec, kin.fk(q)) if np.abs(s.joints - q).max() < 1e-9)
         rc = post.configuration(spec, sol.joints, sol.branch)["rconf"]
         assert len(rc) == dialect(spec.dialect).rconf_fields
-        assert rc[:6] == [0, 0, 0, 0, 1, 0] == configuration_data(spec, sol)["rconf"]
+        assert tuple(rc[:6]) == (0, 0, 0, 0, 1, 0) == post.config_of(spec, sol.joints, sol.branch)
 
 
 def test_margins_are_the_geometric_distances():

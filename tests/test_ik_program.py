@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from olpsim import spatial as sp
+from olpsim.codegen import post_for
 from olpsim.findings import describe, where
 from olpsim.ik.program import dense_poses, flange_pose, solve_program
 from olpsim.plan import ir
@@ -54,15 +55,15 @@ def test_every_motion_reaches_its_target_and_keeps_its_configuration(robot):
     for m in solved.motions[2:]:
         steps = np.abs(np.diff(m.path_joints, axis=0)).max()
         assert steps < np.radians(2.0), m.name
-        first = solved.motions[1].config
-        if spec.language == "rapid":
-            assert m.config["confdata"][3] == first["confdata"][3], m.name  # cfx: the branch
-        elif spec.language == "krl":
-            assert m.config["status_turn"][0] == first["status_turn"][0], m.name  # Status: the branch
-        elif spec.language == "ls":
-            assert m.config["config"].split(",")[0] == first["config"].split(",")[0], m.name  # F/N U/D T/B
-        else:
-            assert m.config["rconf"][:3] == first["rconf"][:3], m.name  # flip, upper/lower, front/rear
+        first, here = _config(spec, solved.motions[1]), _config(spec, m)
+        # the branch: RAPID cfx; KRL Status; Fanuc F/N U/D T/B; INFORM flip, upper/lower, front/rear
+        branch = {"rapid": slice(3, 4), "krl": slice(0, 1)}.get(spec.language, slice(0, 3))
+        assert here[branch] == first[branch], m.name
+
+
+def _config(spec, m):
+    """The configuration data of a solved motion, as its robot's post encodes it."""
+    return post_for(spec.language).config_of(spec, m.joints, m.branch)
 
 
 def test_first_target_is_chosen_nearest_home():
@@ -71,7 +72,7 @@ def test_first_target_is_chosen_nearest_home():
     spec, prog = program("abb_irb120", [Kinematics(spec).fk(q_near_home)], "J")
     m = solve_program(prog, spec).motions[1]
     assert np.allclose(m.joints, q_near_home, atol=1e-9)
-    assert m.config["confdata"] == [0, 0, 0, 0]
+    assert _config(spec, m) == (0, 0, 0, 0)
 
 
 def test_linear_move_through_the_wrist_singularity_is_a_named_finding():
@@ -111,7 +112,8 @@ def test_move_circular_solves_the_via_point():
     assert solved.ok, solved.findings
     m = solved.motions[2]
     assert np.allclose(kin.fk(m.via_joints), via, atol=1e-9)
-    assert m.via_config["confdata"] == m.config["confdata"]
+    post = post_for(spec.language)
+    assert post.config_of(spec, m.via_joints, m.via_branch) == _config(spec, m)
     # the dense path really is on the circle
     P = dense_poses(start, end, via)[:, :3, 3]
     assert np.allclose(np.linalg.norm(P - centre, axis=1), 0.05, atol=1e-12)
@@ -121,15 +123,13 @@ def test_motoman_rconf_and_ur5_without_configuration():
     spec = load_robot("motoman_gp7")
     spec, prog = program("motoman_gp7", [fk_deg(spec, 10, 10, 10, 10, -40, 10)], "J")
     m = solve_program(prog, spec).motions[1]
-    from olpsim.codegen import post_for
-
     assert len(post_for("inform").configuration(spec, m.joints, m.branch)["rconf"]) == 24  # YRC1000 dialect
-    assert len(m.config["rconf"]) == 6  # the IK stage's: the six fields l..q, without the dialect's zeros
+    assert len(_config(spec, m)) == 6  # what the reader hands on: the six fields l..q, without the dialect's zeros
     spec = load_robot("ur5")
     T = Kinematics(spec).fk(np.radians([10, -80, 80, -90, -90, 10]))
     spec, prog = program("ur5", [T], "J")
     solved = solve_program(prog, spec)
-    assert solved.ok and solved.motions[1].config == {}
+    assert solved.ok and post_for("rapid").config_of(spec, solved.motions[1].joints, solved.motions[1].branch) is None
     assert np.allclose(Kinematics(spec).fk(solved.motions[1].joints), T, atol=1e-7)
 
 
@@ -257,7 +257,7 @@ def test_a_linear_wraparound_that_cannot_keep_its_configuration_is_a_finding(axi
     q_home = np.radians([10, 20, 10, 0, 30, 0])
     A, B = fk_deg(spec, 10, 20, 10, 0, 40, 0), fk_deg(spec, 10, 20, 10, axis4, -40, 0)
     prog = _loop(spec, "L", [("L", A), ("J", B)], tuple(q_home))
-    solved = solve_program(prog, spec)
+    solved = solve_program(prog, spec, configuration=lambda q, b: post_for("rapid").config_of(spec, q, b))
     assert not solved.findings  # cycle 1 is fine
     assert not solved.ok and solved.wraparound.findings
     for f in solved.wraparound.findings:
@@ -267,4 +267,4 @@ def test_a_linear_wraparound_that_cannot_keep_its_configuration_is_a_finding(axi
     if code == "loop_configuration":
         (f,) = solved.wraparound.findings
         assert describe(f) == ("the move back to the start of the loop arrives in configuration "
-                               "{'confdata': [0, 0, -4, 0]}, but cycle 1 programs {'confdata': [0, 0, 0, 0]}")
+                               "[0, 0, -4, 0], but cycle 1 programs [0, 0, 0, 0]")

@@ -1,4 +1,4 @@
-"""Reading INFORM jobs back: a structural validator for any job, and a reader of olpsim's subset.
+"""The INFORM job's file rules: a structural validator for any job, and the read-back's file checks.
 
 :func:`validate_jbi` checks what the DX100 manual's "Job Data Format" (docs/conventions.md
 §4.2-4.4, §4.8) requires of every job, whoever wrote it: CRLF line endings; ``/JOB``,
@@ -9,19 +9,25 @@ counts seen in controller and generator files); ``//INST`` with ``NOP`` first an
 ``END`` last; every referenced C/BC/EC position defined. It accepts instructions
 it does not know (SETE, MSG, CALL, SKILLSND ...): it is a structure check.
 
-:func:`read_jbi` reads only what olpsim writes (MOVJ/MOVL/MOVC with C-positions,
-DOUT, WAIT IN#, TIMER, SET/INC/JUMP/labels, comments) and raises
-:class:`JbiError` naming the line of anything else, rather than misreading it.
+:func:`file_differences` is what the read-back before writing (:mod:`olpsim.codegen.roundtrip`)
+holds a job olpsim wrote to beyond its statements, which the job's one reader
+(:mod:`.reader`) hands on: the validator's rules, the job name, the header lines and the
+RCONF fields the manual marks unused.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ...errors import InputError
 from ..base import split_crlf
 from .dialects import DIALECTS
+
+if TYPE_CHECKING:
+    from ..roundtrip import Difference
 
 POSTYPES = ("PULSE", "BASE", "ROBOT", "TOOL", "USER", "MTOOL")
 NPOS_KINDS = ("C", "BC", "EC", "P", "BP", "EX")
@@ -29,11 +35,10 @@ _POS_LINE = re.compile(r"^(C|BC|EC|P|BP|EX)(\d{1,9})=(.*)$")  # {1,9}: int() of 
 _REF = re.compile(r"(?<![A-Za-z0-9#])(C|BC|EC)(\d{5})\b")
 _DATE = re.compile(r"^\d{4}/\d{2}/\d{2} \d{2}:\d{2}$")
 _NAME = re.compile(r"^[A-Za-z0-9_]+$")
-_NUM = r"-?\d+(?:\.\d*)?"
 
 
 class JbiError(InputError):
-    """A job that is not well formed, or (reader) not in olpsim's subset; names the line."""
+    """A job that is not well formed; names the line."""
 
 
 @dataclass(frozen=True)
@@ -54,13 +59,6 @@ class Position:
 
 
 @dataclass(frozen=True)
-class Instruction:
-    line: int
-    op: str  # MOVJ, MOVL, MOVC, DOUT, WAIT, TIMER, SET, INC, JUMP, LABEL, COMMENT, NOP, END
-    args: dict = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
 class Job:
     name: str
     npos: tuple[int, ...]
@@ -68,9 +66,6 @@ class Job:
     header: dict  # ///DATE, ///COMM, ///ATTR, ///GROUP1 ... -> text
     lines: tuple[str, ...]  # the //INST instruction lines, NOP .. END
     first_line: int  # line number of NOP
-
-    def instructions(self) -> list[Instruction]:
-        return [_instruction(self.first_line + i, s) for i, s in enumerate(self.lines)]
 
 
 def _split_lines(text: str, problems: list) -> list[str]:
@@ -226,48 +221,36 @@ def check_jbi(text: str, dialect: str | None = None) -> Job:
     return job
 
 
-_MOVE = re.compile(rf"^(MOVJ|MOVL|MOVC) (C\d{{5}})(?: (VJ|V)=({_NUM}))?(?: PL=(\d))?$")
+def file_differences(files: Mapping[str, str], dialect: str, name: str,
+                     header: Mapping[str, str | None]) -> list[Difference]:
+    """What an INFORM job olpsim wrote must be beyond its statements, as read-back differences (code
+    "file"): well formed for ``dialect`` (:func:`validate_jbi`), ``//NAME name``, the unused RCONF
+    fields 0, and the ``//INST`` header lines ``header`` (``///`` key to value; None: any value,
+    in the validator's form) and no others."""
+    from ..model import Where
+    from ..roundtrip import Difference
 
+    out: list[Difference] = []
+    for file, text in files.items():
+        problems: list[str] = []
+        job = _parse(text, dialect, problems)
 
-def _instruction(ln: int, s: str) -> Instruction:
-    if s in ("NOP", "END"):
-        return Instruction(ln, s)
-    if s.startswith("'"):
-        return Instruction(ln, "COMMENT", {"text": s[1:]})
-    m = _MOVE.match(s)
-    if m:
-        args = {"pos": m.group(2)}
-        if m.group(3):
-            args[m.group(3)] = float(m.group(4))
-        if m.group(5) is not None:
-            args["PL"] = int(m.group(5))
-        return Instruction(ln, m.group(1), args)
-    m = re.match(r"^DOUT OT#\((\d{1,9})\) (ON|OFF)$", s)
-    if m:
-        return Instruction(ln, "DOUT", {"signal": int(m.group(1)), "value": m.group(2) == "ON"})
-    m = re.match(rf"^WAIT IN#\((\d{{1,9}})\)=(ON|OFF)(?: T=({_NUM}))?$", s)
-    if m:
-        return Instruction(ln, "WAIT", {"signal": int(m.group(1)), "value": m.group(2) == "ON",
-                                        "timeout": float(m.group(3)) if m.group(3) else None})
-    m = re.match(rf"^TIMER T=({_NUM})$", s)
-    if m:
-        return Instruction(ln, "TIMER", {"seconds": float(m.group(1))})
-    m = re.match(r"^SET (I\d{3}) (\d{1,9})$", s)
-    if m:
-        return Instruction(ln, "SET", {"var": m.group(1), "value": int(m.group(2))})
-    m = re.match(r"^INC (I\d{3})$", s)
-    if m:
-        return Instruction(ln, "INC", {"var": m.group(1)})
-    m = re.match(r"^JUMP \*(\w+) IF (I\d{3})<(\d{1,9})$", s)
-    if m:
-        return Instruction(ln, "JUMP", {"label": m.group(1), "var": m.group(2), "count": int(m.group(3))})
-    m = re.match(r"^\*(\w+)$", s)
-    if m:
-        return Instruction(ln, "LABEL", {"label": m.group(1)})
-    raise JbiError(f"line {ln}: {s[:40]!r} is not in the subset olpsim writes")
+        def add(problem: str, want: object, file=file) -> None:
+            m = re.match(r"line (\d+): ", problem)
+            out.append(Difference("file", None, Where(file, int(m.group(1)) if m else 1), want, problem))
 
-
-def read_jbi(text: str, dialect: str | None = None) -> tuple[Job, list[Instruction]]:
-    """A job olpsim wrote: validated (:func:`check_jbi`), then every instruction read."""
-    job = check_jbi(text, dialect)
-    return job, job.instructions()
+        for p in problems:
+            add(p, f"a well-formed {dialect} job")
+        if job is None:
+            continue
+        if job.name != name:
+            add(f"line 2: //NAME {job.name}", name)
+        for p in job.positions.values():
+            if p.rconf and any(p.rconf[6:]):
+                add(f"line {p.line}: {p.name} under ///RCONF {','.join(map(str, p.rconf))}", "unused fields 0")
+        for key, value in header.items():
+            if value is not None and job.header.get(key) != value:
+                add(f"line {job.first_line}: ///{key} {job.header.get(key)}", f"///{key} {value}")
+        for key in sorted(set(job.header) - set(header)):
+            add(f"line {job.first_line}: ///{key} {job.header[key]}", None)
+    return out

@@ -60,25 +60,31 @@ Decisions:
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ... import conventions as cv
 from ... import spatial as sp
+from ...errors import InputError
 from ...plan import ir
 from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
 from ..job import Job
-from ..model import DEFAULT_READ
-from .dialects import dialect, job_name
-from .jbi import Instruction, read_jbi
-from .jbi import Job as JbiJob
+from ..model import DEFAULT_READ, FrameData, ProgramFile, ReadOptions, ToolData
+from .dialects import DIALECTS, dialect, job_name
+from .jbi import file_differences
+from .rconf import ambiguity_notes, rconf
+from .reader import read_inform
 
 if TYPE_CHECKING:
     from ...ik.program import Branch, SolvedMotion, SolvedProgram
     from ...robot.spec import RobotSpec
+    from ...scene.config import CellConfig
+    from ..roundtrip import Difference
 
 EOL = "\r\n"
 DECIMALS_MM = 3
@@ -94,31 +100,23 @@ class InformPost(PostProcessor):
     extension = ".JBI"
     reads = (".jbi",)
     wait_resolution_s = 0.01  # TIMER T= and WAIT ... T= are written with 2 decimals
+    arc_start_moves = True  # a MOVC triple starts on the current point: the reader hands on a MoveL to it
     cell_keys = frozenset({"pl_mm", "dialect", "max_positions"})
-
-    def config_of(self, spec, joints, branch):
-        """RCONF ``l..q`` (the first six fields, every dialect's)."""
-        if branch is None:
-            return None
-        return tuple(int(v) for v in cv.motoman_rconf(joints, branch.rear, branch.elbow_down))[:6]
-
-    def read_program(self, files, options=DEFAULT_READ):
-        from .reader import read_inform
-
-        (name, text), = files.items()
-        return read_inform(text, name, pl_mm=options.pl_mm, pulses_per_deg=options.pulses_per_deg)
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name: str, spec: RobotSpec) -> list[str]:
         return [job_name(program_name, spec.dialect) + self.extension]
 
+    def config_of(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+        """RCONF ``l..q``, the six fields every dialect has (:func:`.rconf.rconf`); the job pads
+        them with the dialect's unused zeros."""
+        return rconf(joints, branch)
+
     def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-        """``{"rconf": [l, m, n, o, p, q, 0 ...]}`` with the dialect's field count
-        (:func:`olpsim.conventions.motoman_rconf`, :data:`.dialects.DIALECTS`)."""
-        if branch is None:
-            return {}
-        n = dialect(spec.dialect).rconf_fields
-        return {"rconf": list(cv.motoman_rconf(joints, branch.rear, branch.elbow_down, n))}
+        """``{"rconf": [l, m, n, o, p, q, 0 ...]}`` with the dialect's field count, as the job
+        writes it (:data:`.dialects.DIALECTS`)."""
+        c = self.config_of(spec, joints, branch)
+        return {} if c is None else {"rconf": _padded(c, dialect(spec.dialect).rconf_fields)}
 
     def is_generated(self, text: str) -> bool:
         """``///COMM`` with :data:`GENERATED_MARK` in the ``//INST`` header of a job."""
@@ -132,23 +130,76 @@ class InformPost(PostProcessor):
             i += 1
         return False
 
-    def read(self, text: str) -> tuple[JbiJob, list[Instruction]]:
-        """:func:`.jbi.read_jbi` without a dialect (any RCONF field count seen in the wild)."""
-        return read_jbi(text)
-
-    def compare(self, job: Job, files: dict[str, str]) -> list[str]:
-        from .compare import compare_job
-
-        return compare_job(self, job, files)
+    def check_cell(self, config: CellConfig) -> None:
+        """Besides the base checks: cell.toml ``[program] dialect`` is one of :data:`.dialects.DIALECTS`."""
+        super().check_cell(config)
+        if config.dialect and config.dialect not in DIALECTS:
+            raise InputError(f"{config.key('program.dialect')}: {config.dialect!r} is not a known Motoman "
+                             f"controller; known: {', '.join(DIALECTS)}")
 
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel:
         return zone_model(pl_mm)
 
     def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
         """The positions whose RCONF also fits another in-limit solution (:mod:`.rconf`)."""
-        from .rconf import ambiguity_notes
-
         return ambiguity_notes(solved.solved if isinstance(solved, Job) else solved, spec)
+
+    # -- the reader and what the job states ---------------------------------------------
+    def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:
+        if len(files) != 1:
+            raise CodegenError(f"an INFORM program here is one job, got {len(files)}: {', '.join(sorted(files))}")
+        (name, text), = files.items()
+        return read_inform(text, name, pl_mm=options.pl_mm, pulses_per_deg=options.pulses_per_deg,
+                           max_steps=options.max_steps)
+
+    def written_kind(self, ins: ir.Motion) -> str:
+        """Home is a Cartesian ``MOVJ`` to FK(home): "MoveJ", as every joint move."""
+        return type(ins).__name__
+
+    def statement(self, job: Job, m: SolvedMotion) -> dict[str, object]:
+        """``VJ=`` (2 decimals) of a MOVJ, ``V=`` (mm/s, 1 decimal) of a MOVL and of a MOVC triple
+        (the start line's too, and the ``MOVL`` before it between two arcs: ``speed_data``, m/s),
+        ``PL`` as the zone (its level's corner distance; those lines' PL=0: ``zone_data`` 0)."""
+        ins = m.instruction
+        out: dict[str, object] = {"zone": None if ins.zone.fine else ins.zone.radius, "speed_data": (),
+                                  "zone_data": ()}
+        if isinstance(ins, ir.MoveJ):
+            out["joint_pct"] = round(ins.speed.joint_pct, 2)
+            return out
+        out["tcp"] = round(ins.speed.tcp * 1000.0, 1) / 1000.0
+        if isinstance(ins, ir.MoveC):  # after another arc, the MOVL between them too
+            lines = 2 if m.number in _separated(job) else 1
+            out.update(speed_data=(out["tcp"],) * lines, zone_data=(0.0,) * lines)
+        return out
+
+    def tool_statement(self, job: Job) -> ToolData:
+        """``///TOOL 1``: the controller's tool file holds it (the job's comment prints it)."""
+        return ToolData(f"TOOL{TOOL_NUMBER}", number=TOOL_NUMBER)
+
+    def frame_statements(self, job: Job) -> dict[str, FrameData]:
+        """The user frames by number (``UF#n``: cell.toml ``[frames]``, else the post's numbering);
+        the robot base as ``base``."""
+        post = InformPost()
+        post.begin(job)
+        out = {}
+        used = {t.frame for m in job.solved.motions for t in targets_of(m.instruction)}
+        for name in sorted(used | {post.home_frame}):
+            k = post.frame_numbers.get(name)
+            out[name] = FrameData("base", np.eye(4)) if k is None else FrameData(f"UF#{k}", number=k)
+        return out
+
+    def tolerance(self, job: Job) -> tuple[float, float]:
+        """Angles as the dialect writes them: half the last decimal on each of three angles, and a margin."""
+        from ..roundtrip import TOL_DEG, TOL_MM
+
+        return TOL_MM, max(TOL_DEG, 1.5 * 0.5 * 10.0 ** -dialect(job.spec.dialect).angle_decimals * 3)
+
+    def check_files(self, job: Job, files: Mapping[str, str]) -> list[Difference]:
+        """The job's structure (:func:`.jbi.validate_jbi` with the robot's dialect: CRLF, ``///NPOS``
+        counts, ``///RCONF`` field count, NOP/END, every position defined), the unused RCONF fields 0
+        and the header olpsim writes (``//NAME``, ``///DATE``, ``///COMM``, ``///ATTR``, ``///GROUP1``)."""
+        lines: dict[str, str | None] = {**header(job), "DATE": None}  # the time of writing, not of this check
+        return file_differences(files, job.spec.dialect, job_name(job.program.name, job.spec.dialect), lines)
 
     # -- set-up ---------------------------------------------------------------------
     def begin(self, job: Job) -> None:
@@ -189,6 +240,7 @@ class InformPost(PostProcessor):
         self.last_source: tuple[str, str] | None = None
         self.labels = 0
         self._open: list[int] = []
+        self.separated: set[int] = set()  # the arcs written after a MOVL separator
 
     # -- positions ------------------------------------------------------------------
     def position(self, frame: str, T_B_T, rconf, what: str) -> str:
@@ -227,12 +279,13 @@ class InformPost(PostProcessor):
         return ",".join([fmt(v, DECIMALS_MM) for v in xyz] + angles)
 
     def rconf_of(self, m: SolvedMotion, joints: np.ndarray | None, branch: Branch | None) -> list[int]:
-        """The RCONF of one verified solution of ``m`` (its target's or its circle point's)."""
-        r = self.configuration(self.job.spec, joints, branch).get("rconf") if joints is not None else None
+        """The RCONF of one verified solution of ``m`` (its target's or its circle point's), with the
+        dialect's field count: :meth:`config_of`, padded."""
+        r = self.config_of(self.job.spec, joints, branch) if joints is not None else None
         if r is None:
             raise CodegenError(f"{m.name}: no RCONF for the verified branch (robot language "
                                f"{self.job.spec.language!r})")
-        return list(r)
+        return _padded(r, self.n_rconf)
 
     # -- instructions ---------------------------------------------------------------
     def emit(self, line: str) -> None:
@@ -309,6 +362,7 @@ class InformPost(PostProcessor):
         if self.last_kind == "MOVC":  # consecutive arcs: separate them on the shared point
             c = self.position(f0, T0, r0, m.name)
             self.emit(f"MOVL {c} {self.v(ins)} PL=0")
+            self.separated.add(m.number)
         start = self.position(f0, T0, r0, m.name)
         via = self.position(ins.via.frame, ins.via.T_B_T, self.rconf_of(m, m.via_joints, m.via_branch),
                             m.name + " circle point")
@@ -347,8 +401,7 @@ class InformPost(PostProcessor):
     def finish(self) -> dict[str, str]:
         job, prog, spec = self.job, self.job.program, self.job.spec
         head = ["/JOB", f"//NAME {self.name}", "//POS", f"///NPOS {self.n_pos},0,0,0,0,0"]
-        inst = ["//INST", f"///DATE {job.created:%Y/%m/%d %H:%M}", f"///COMM {GENERATED_MARK}",
-                "///ATTR SC,RW", "///GROUP1 RB1", "NOP"]
+        inst = ["//INST"] + [f"///{k} {v}" for k, v in header(job).items()] + ["NOP"]
         notes = [job.generator, f"{job.created:%Y-%m-%d %H:%M} UTC", f"cell {job.cell or '-'}",
                  f"robot {spec.name} {spec.dialect}", "verified before writing"]
         t = job.tool
@@ -370,6 +423,24 @@ def zone_model(pl_mm) -> ZoneModel:
     why = ("PL=1..8 at cell.toml [program] pl_mm" if pl_mm else
            "PL=0: the position levels' distances are not known; set cell.toml [program] pl_mm to blend")
     return ZoneModel(tuple(float(v) / 1000.0 for v in pl_mm), into_arcs=False, why=why)
+
+
+@functools.lru_cache(maxsize=4)
+def _separated(job: Job) -> frozenset[int]:
+    """The numbers of the arcs the post writes after a ``MOVL`` separator (an arc after an arc)."""
+    post = InformPost()
+    post.render(job)
+    return frozenset(post.separated)
+
+
+def header(job: Job) -> dict[str, str]:
+    """The ``//INST`` header lines olpsim writes, ``///`` key to value."""
+    return {"DATE": f"{job.created:%Y/%m/%d %H:%M}", "COMM": GENERATED_MARK, "ATTR": "SC,RW", "GROUP1": "RB1"}
+
+
+def _padded(c: tuple[int, ...], fields: int) -> list[int]:
+    """RCONF ``l..q`` with the dialect's unused zeros up to ``fields`` values."""
+    return list(c) + [0] * (fields - len(c))
 
 
 def _is_base(name: str, T) -> bool:

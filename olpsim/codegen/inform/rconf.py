@@ -42,21 +42,23 @@ class Solution(Protocol):
     def branch(self) -> Branch | None: ...
 
 
-def _rconf(spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-    """The RCONF the INFORM post writes for these joints (its configuration hook), padding aside."""
+def rconf(joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+    """RCONF ``l..q`` of joints (rad) on a branch, the one encoding the INFORM post writes and
+    matches (:meth:`.post.InformPost.config_of`; :func:`olpsim.conventions.motoman_rconf`); None
+    without branch bits."""
     from ... import conventions as cv
 
     if branch is None:
-        return {}
-    return {"rconf": list(cv.motoman_rconf(np.asarray(joints, dtype=float), branch.rear, branch.elbow_down))}
+        return None
+    return tuple(int(v) for v in cv.motoman_rconf(np.asarray(joints, dtype=float), branch.rear, branch.elbow_down))
 
 
 def rconf_twin(spec: RobotSpec, sol: Solution, others: Iterable[Solution]) -> Solution | None:
     """Another in-limit solution of the same pose (among ``others``) with the same RCONF as ``sol``,
     or None (the manual's literal "T >= 180" does not separate T in (-360, -180) from T + 360)."""
-    mine = _rconf(spec, sol.joints, sol.branch)
+    mine = rconf(sol.joints, sol.branch)
     return next((o for o in others if o is not sol and not np.allclose(o.joints, sol.joints)
-                 and _rconf(spec, o.joints, o.branch) == mine), None)
+                 and rconf(o.joints, o.branch) == mine), None)
 
 
 def rconf_ambiguous(spec: RobotSpec, sol: Solution, others: Iterable[Solution]) -> bool:
@@ -83,16 +85,20 @@ def whole_turns(spec: RobotSpec, q: np.ndarray) -> list[np.ndarray]:
 
 
 def ambiguity_notes(solved: SolvedProgram, spec: RobotSpec) -> list[str]:
-    """The report's note naming the Cartesian positions (targets, circle points and the home moves,
-    which INFORM writes as Cartesian positions) whose RCONF also fits another in-limit solution."""
+    """The report's note naming the Cartesian positions (targets, circle points and the plan's home
+    moves, which INFORM writes as Cartesian positions) whose RCONF also fits another in-limit
+    solution. A move to joint values a read job states as such (``///PULSE``, labelled other than
+    "home") states no RCONF: no note for it."""
     hits = []
     for m in solved.motions:
+        if m.instruction.target is None and m.instruction.label != "home":
+            continue
         for q, branch, what in ((m.joints, m.branch, ""), (m.via_joints, m.via_branch, " (circle point)")):
             if q is None or branch is None:
                 continue
             q = np.asarray(q, dtype=float)
-            mine = _rconf(spec, q, branch)
-            twin = next((t for t in whole_turns(spec, q) if _rconf(spec, t, branch) == mine), None)
+            mine = rconf(q, branch)
+            twin = next((t for t in whole_turns(spec, q) if rconf(t, branch) == mine), None)
             if twin is not None:
                 axis = int(np.argmax(np.abs(twin - q)))
                 hits.append(f"{m.name}{what}: axis {axis + 1} at {np.degrees(q[axis]):.1f} deg or "

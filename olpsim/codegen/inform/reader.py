@@ -9,11 +9,16 @@ lines; then ``NOP``, ``'`` comments, ``MOVJ``/``MOVL`` with ``VJ=``/``V=``/``VR=
 ``JUMP *LABEL [IF var<op>value]``, ``MSG`` and ``PAUSE`` (no motion), ``END``.
 
 The job is executed (jumps followed, loops unrolled, at most
-:data:`olpsim.program.limits.MAX_STEPS` steps), so every step carries its line. Refused, naming
-the line: MOVS (a spline the verification does not model), pulse positions without the
-axes' pulses per degree (a controller parameter; ``pulses_per_deg``), position variables
-(P000), base or station axes, CALL, SETE/SETTOOL (a tool changed while the job runs), and
-every other instruction.
+:data:`olpsim.codegen.model.MAX_STEPS` steps or the caller's ``max_steps``), so every step carries
+its line. A MOVC triple is handed on as a MoveL to its start and the MoveC, which also states the
+start line's speed and level (``speed_data``, ``zone_data``: 0 for PL=0), so that the read-back
+sees every field of the three lines. Refused, naming the line and the construct: MOVS (a spline
+the verification does not model), an arc whose circle point has another speed than its end or a
+PL, pulse positions without the axes' pulses per degree (a controller parameter;
+``pulses_per_deg``), position variables (P000), external axes until olpsim models them (BC, EC,
+BP, EX positions and references, a ``///GROUP1`` with a base axis, a ``///GROUP2``, ``+MOVJ``),
+CALL, SETE/SETTOOL (a tool changed while the job runs), and every other
+instruction.
 """
 
 from __future__ import annotations
@@ -34,6 +39,40 @@ _VAR = re.compile(r"^(B|I|D)(\d{3})$")
 _COND = re.compile(r"^(B|I|D)(\d{3})(<=|>=|<>|<|>|=)([-+]?\d+)$")
 
 
+#: What the position kinds other than C are, for the messages refusing them.
+_OTHER_POSITIONS = {"BC": "a base-axis position (BC)", "EC": "a station-axis position (EC)",
+                    "P": "a position variable (P)", "BP": "a base-axis position variable (BP)",
+                    "EX": "a station-axis position variable (EX)"}
+_POS_REF = re.compile(r"^(BC|EC|BP|EX)\d+$")
+
+
+def _inst_header(s: str, where: str) -> None:
+    """Refuse a control group other than one robot (``///GROUP1 RB1,BS1``, ``///GROUP2 ST1``:
+    external axes, not modelled yet) in the ``//INST`` header."""
+    key, _, val = s.lstrip("/").partition(" ")
+    key, val = key.upper(), val.strip().upper()
+    if key.startswith("GROUP"):
+        units = [u.strip() for u in val.split(",")]
+        if key != "GROUP1" or not re.fullmatch(r"RB\d", units[0]) or len(units) > 1:
+            raise ProgramReadError(f"{where}: {s[:40]}: a control group with a base or station axis, or a second "
+                                   "group, is outside the subset olpsim reads (external axes are not modelled yet)")
+
+
+def _separator(steps: list[Step], start: Pose, frame: str) -> Move | None:
+    """The MOVL between two arcs (the post's rule for consecutive arcs): the last step a linear move
+    to ``start``, an arc's end at ``start`` before it; None when the steps do not end so."""
+    if len(steps) < 2:
+        return None
+    before, sep = steps[-2], steps[-1]
+    if not (isinstance(sep, Move) and isinstance(before, Move) and sep.kind == "MoveL" and before.kind == "MoveC"):
+        return None
+    if sep.target is None or before.target is None or not sep.frame == before.frame == frame:
+        return None
+    same = np.allclose(sep.target.T_B_T, start.T_B_T, atol=1e-12) and np.allclose(before.target.T_B_T, start.T_B_T,
+                                                                                    atol=1e-12)
+    return sep if same else None
+
+
 def _num(text: str, where: str) -> float:
     if not _NUM.match(text.strip()):
         raise ProgramReadError(f"{where}: {text.strip()[:30]!r} is not a number")
@@ -44,9 +83,11 @@ def _num(text: str, where: str) -> float:
 
 
 def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = (),
-                pulses_per_deg: tuple[float, ...] | None = None) -> ProgramFile:
+                pulses_per_deg: tuple[float, ...] | None = None, max_steps: int | None = None) -> ProgramFile:
     """The steps the job runs (see the module docstring). ``pl_mm``: the corner distances of
-    PL=1..8 (cell.toml ``[program] pl_mm``); ``pulses_per_deg``: per axis, for PULSE positions."""
+    PL=1..8 (cell.toml ``[program] pl_mm``); ``pulses_per_deg``: per axis, for PULSE positions;
+    ``max_steps``: at most this many steps (default :data:`olpsim.codegen.model.MAX_STEPS`)."""
+    limit = limits.MAX_STEPS if max_steps is None else max_steps
     lines = text.splitlines()
 
     def at(i: int) -> str:
@@ -87,6 +128,7 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
             if s.startswith("///"):
                 if body:
                     raise err(i, f"{s[:20]!r} after the first instruction")
+                _inst_header(s, at(i))
                 continue
             body.append((i, s))
             continue
@@ -122,7 +164,8 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
             raise err(i, f"{s[:30]!r} in //POS")
         kind, number, vals_t = m.groups()
         if kind != "C":
-            raise err(i, f"{kind}{number}: base, station and variable positions are outside the subset")
+            raise err(i, f"{kind}{number}: {_OTHER_POSITIONS[kind]} is outside the subset olpsim reads"
+                      + (" (external axes are not modelled yet)" if kind != "P" else ""))
         pname = f"C{int(number):05d}"
         vals = [_num(v, at(i)) for v in vals_t.split(",")]
         if rectan is None:
@@ -139,7 +182,8 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
             poses[pname] = (Pose(T, rconf, pname, Where(file, i)), frame, tool)
         else:
             if len(vals) != 6:
-                raise err(i, f"{pname}: six pulse counts expected")
+                raise err(i, f"{pname}: {len(vals)} pulse counts; an axis beyond the arm's six (a 7th or an "
+                             "external axis) is outside the subset olpsim reads")
             pulses[pname] = (vals, i, tool)
     if section != "inst":
         raise err(len(lines), "//INST missing")
@@ -156,6 +200,7 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
     frames_used: dict[str, None] = {}
     circle: list[tuple[int, Pose, str, dict[str, Any]]] = []
     pc, executed, ended = 0, 0, False
+    parts_of: dict[int, str] = {}  # a move's line, for messages
 
     def position(ref: str, i: int) -> tuple[Pose | None, tuple[float, ...] | None, str, str]:
         if ref in poses:
@@ -197,7 +242,7 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
         i, s = body[pc]
         pc += 1
         executed += 1
-        if executed > 10 * limits.MAX_STEPS or len(steps) > limits.MAX_STEPS:
+        if executed > 10 * limit or len(steps) > limit:
             raise err(i, "the job runs too long for the reader to unroll its jumps")
         if s.startswith("'") or s.startswith("*"):
             continue
@@ -210,10 +255,19 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
         if op == "END":
             ended = True
             break
+        if op.startswith("+"):
+            raise err(i, f"{parts[0]}: a move of a second control group (a station, a base or another robot) is "
+                         "outside the subset olpsim reads (external axes are not modelled yet)")
         if op in ("MOVJ", "MOVL", "MOVC"):
             if len(parts) < 2:
                 raise err(i, f"{op} without a position")
+            for p in parts[2:]:
+                e = _POS_REF.match(p.upper())
+                if e:
+                    raise err(i, f"{p}: {_OTHER_POSITIONS[e.group(1)]} in a move is outside the subset olpsim reads "
+                                 "(external axes are not modelled yet)")
             pose, joints, tname, frame = position(parts[1], i)
+            parts_of[i] = " ".join(parts)
             allowed = {"VJ", "PL"} if op == "MOVJ" else {"V", "VR", "PL"}
             t = tags(parts[2:], i, allowed)
             common: dict[str, Any] = dict(tool=tname, frame=frame, zone=zone(t, i), check_config=True,
@@ -227,11 +281,26 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
                     raise err(i, "MOVC to pulse data is outside the subset")
                 circle.append((i, pose, frame, common))
                 if len(circle) == 3:
-                    (i0, p0, f0, c0), (i1, p1, f1, _), (i2, p2, f2, c2) = circle
+                    (i0, p0, f0, c0), (i1, p1, f1, c1), (i2, p2, f2, c2) = circle
                     if len({f0, f1, f2}) != 1:
                         raise err(i2, "a MOVC arc in more than one frame")
-                    steps.append(Move(Where(file, i0), "MoveL", target=p0, **c0))  # to the arc's start
-                    steps.append(Move(Where(file, i2), "MoveC", target=p2, via=p1, **c2))
+                    if (c1["tcp"], c1["orientation"]) != (c2["tcp"], c2["orientation"]):
+                        raise err(i1, f"{parts_of[i1]}: the circle point's speed differs from the arc end's "
+                                      f"({parts_of[i2]}): olpsim verifies an arc at one speed")
+                    if c1["zone"] is not None:
+                        raise err(i1, f"{parts_of[i1]}: a position level on an arc's circle point is outside the "
+                                      "subset olpsim reads (PL=0 there)")
+                    # the start line's speed and level (and a separator's, between two arcs) also on the
+                    # arc: the read-back holds them to the post's
+                    speeds, levels = [c0["tcp"] or 0.0], [c0["zone"] or 0.0]
+                    sep = _separator(steps, p0, f0)
+                    if sep is not None:  # the MOVL between two arcs already stands on this start
+                        speeds.insert(0, sep.tcp or 0.0)
+                        levels.insert(0, sep.zone or 0.0)
+                    else:
+                        steps.append(Move(Where(file, i0), "MoveL", target=p0, **c0))  # to the arc's start
+                    steps.append(Move(Where(file, i2), "MoveC", target=p2, via=p1, **c2, speed_data=tuple(speeds),
+                                      zone_data=tuple(levels)))
                     circle = []
                 continue
             kind = "MoveJ" if op == "MOVJ" else "MoveL"

@@ -46,9 +46,13 @@ def test_rapid_cells_get_no_such_note():
 
 def _ik_twins(spec, solved) -> int:
     """An independent count of the positions with an RCONF twin: batch IK of every position, and the
-    IK stage's configuration data of every in-limit solution of it."""
+    manual's RCONF (olpsim.conventions.motoman_rconf) of every in-limit solution of it."""
+    from olpsim.conventions import motoman_rconf
     from olpsim.ik.opw import fk as opw_fk
-    from olpsim.ik.solve import configuration_data, solve_opw_batch_M
+    from olpsim.ik.solve import solve_opw_batch_M
+
+    def configuration_data(spec, sol):
+        return motoman_rconf(sol.joints, sol.branch.rear, sol.branch.elbow_down)
 
     Q = np.array([np.asarray(q, float) for m in solved.motions for q in (m.joints, m.via_joints) if q is not None])
     batch = solve_opw_batch_M(spec, opw_fk(spec.opw, Q))
@@ -102,3 +106,32 @@ def test_whole_turns_are_the_ik_stage_s_duplicates_in_the_same_branch():
         assert len(turns) == len(same)
         for a, b in zip(turns, same, strict=True):
             np.testing.assert_allclose(a, b, atol=1e-6)
+
+
+PULSES = "\r\n".join([
+    "/JOB", "//NAME PULSES", "//POS", "///NPOS 2,0,0,0,0,0", "///TOOL 1", "///POSTYPE PULSE", "///PULSE",
+    "C00000=0,0,0,0,-3000,0", "C00001=1000,0,0,0,-3000,0", "//INST", "///DATE 2026/01/01 00:00", "///ATTR SC,RW",
+    "///GROUP1 RB1", "NOP", "MOVJ C00000 VJ=10.00", "MOVJ C00001 VJ=10.00", "MOVJ C00000 VJ=10.00", "END"]) + "\r\n"
+
+
+def test_a_joint_target_gets_no_rconf_note(tmp_path):
+    """A read job's ///PULSE positions state joint values, no RCONF: however many whole turns their
+    axis 6 at 0 deg has, the report has no RCONF note (issue 29, item 3); the plan's home, written as a
+    Cartesian position, keeps it."""
+    from olpsim.pipeline import verify_program
+    from olpsim.plan import ir
+
+    cell = load_cell(examples_dir() / "obstacle_path")
+    path = tmp_path / "PULSES.JBI"
+    path.write_bytes(PULSES.encode("ascii"))
+    rep = verify_program(cell, path, replay=False, pulses_per_deg=(100.0,) * 6)
+    assert rep.ok, rep.text()
+    assert not [n for n in rep.notes if "RCONF" in n]
+    spec = robot_for(cell.config)
+    home = tuple(np.radians([0, 0, 0, 0, -30, 0]))
+    for label, notes in (("home", 1), ("", 0)):
+        prog = ir.Program("T", spec.name, ir.ro(np.eye(4)), (("base", ir.ro(np.eye(4))),),
+                          (ir.MoveJ("home", None, ir.Speed(), joints=home, label=label),), home)
+        from olpsim.ik.program import solve_program
+
+        assert len(InformPost().notes(solve_program(prog, spec), spec)) == notes

@@ -1,11 +1,14 @@
 """The JBI structural validator: it accepts jobs written for real controllers (shared/fixtures/inform)
-and names the line of every rule a job breaks; the reader of olpsim's subset refuses the rest."""
+and names the line of every rule a job breaks; the job's reader refuses what is outside its subset,
+naming the line and the construct (an external axis's group among them)."""
 
 from __future__ import annotations
 
 import pytest
 
-from olpsim.codegen.inform.jbi import JbiError, check_jbi, read_jbi, validate_jbi
+from olpsim.codegen.inform.jbi import JbiError, check_jbi, validate_jbi
+from olpsim.codegen.inform.reader import read_inform
+from olpsim.codegen.model import ProgramReadError
 
 from _shared import fixtures_dir  # noqa: E402
 
@@ -45,11 +48,12 @@ def test_lf_only_is_rejected(name):
 
 def test_good_job_passes_and_reads():
     assert validate_jbi(GOOD, "NX100") == []
-    job, ins = read_jbi(GOOD, "NX100")
+    job = check_jbi(GOOD, "NX100")
     assert job.name == "TEST" and job.npos == (2, 0, 0, 0, 0, 0)
-    assert [i.op for i in ins] == ["NOP", "MOVJ", "MOVL", "DOUT", "END"]
-    assert ins[1].args == {"pos": "C00000", "VJ": 20.0, "PL": 0}
     assert job.positions["C00001"].rconf == (0, 0, 0, 0, 0, 0)
+    prog = read_inform(GOOD, "TEST.JBI")
+    assert [type(s).__name__ for s in prog.steps] == ["Move", "Move", "SetOut"]
+    assert prog.moves[0].joint_pct == 20.0 and prog.moves[0].zone is None
 
 
 @pytest.mark.parametrize("old,new,problem", [
@@ -80,7 +84,12 @@ def test_references_inside_comments_and_strings_are_not_positions():
     assert validate_jbi(text) == []
 
 
-@pytest.mark.parametrize("name,line", [(NAMES[0], 32), (NAMES[1], 13), (NAMES[3], 15)])
-def test_reader_of_the_subset_names_the_first_line_it_does_not_support(name, line):
-    with pytest.raises(JbiError, match=f"^line {line}: "):
-        read_jbi(fixture(name))
+@pytest.mark.parametrize("name,line,word", [
+    (NAMES[0], 32, "SETE"), (NAMES[1], 13, "SKILLSND"), (NAMES[2], 8, "///GROUP1 RB1,BS1"),
+    (NAMES[3], 9, "///GROUP2 ST1")])
+def test_the_reader_names_the_first_line_it_does_not_read(name, line, word):
+    """RoboDK's SETE and ROS-I's SKILLSND are outside the subset; a base axis in ///GROUP1 and a
+    station's ///GROUP2 are external axes, refused until modelled (issue 29, item 3)."""
+    with pytest.raises(ProgramReadError, match=rf"^{name}:{line}: ") as e:
+        read_inform(fixture(name).replace("\r\n", "\n"), name)
+    assert word in str(e.value)

@@ -13,9 +13,10 @@ import pytest
 
 from olpsim import conventions as cv
 from olpsim import spatial as sp
-from olpsim.codegen import CodegenError, InformPost, Job, ToolLoad, job_from_report, render
-from olpsim.codegen.inform.jbi import read_jbi, validate_jbi
-from olpsim.codegen.readback import compare
+from olpsim.codegen import CodegenError, InformPost, Job, ToolLoad, compare, job_from_report, render
+from olpsim.codegen.inform.jbi import validate_jbi
+from olpsim.codegen.inform.reader import read_inform
+from olpsim.codegen.model import Move, SetOut
 from olpsim.ik.program import solve_program
 from olpsim.ik.solve import solve
 from olpsim.pipeline import check
@@ -24,7 +25,7 @@ from olpsim.robot import load_robot
 from olpsim.robot.pin_model import Kinematics
 from olpsim.scene import load_cell
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}
 DOWN = sp.quat_to_matrix([0.0, 0.0, 1.0, 0.0])
 
@@ -107,45 +108,54 @@ def test_npos_counts_the_positions(obst):
 def test_round_trip_every_target_and_rconf(obst):
     _, report, job, files = obst
     assert compare(job, files) == []
-    jb, instructions = read_jbi(text_of(files), "DX100")
-    moves = [i for i in instructions if i.op in ("MOVJ", "MOVL")]
+    (name, text), = files.items()
+    moves = read_inform(text, name, pl_mm=job.pl_mm).moves
     cart = [m for m in report.solved.motions if m.instruction.target is not None]
     assert len(moves) == len(cart) + 2  # and the two home moves
-    for ins, m in zip(moves[1:-1], cart, strict=True):
-        p = jb.positions[ins.args["pos"]]
-        assert p.postype == "BASE" and p.rectan and p.tool == 1 and p.user is None
-        T = cv.pose_from_motoman(p.values[:3], p.values[3:6])
+    post = InformPost()
+    for got, m in zip(moves[1:-1], cart, strict=True):
+        assert got.frame == "base" and got.tool == "TOOL1"
+        T = got.target.T_B_T
         want = m.instruction.target.T_B_T
         assert np.linalg.norm(T[:3, 3] - want[:3, 3]) * 1000 <= 1e-3
         assert np.degrees(sp.angle_between(T[:3, :3], want[:3, :3])) <= 1e-3
-        want = InformPost().configuration(job.spec, m.joints, m.branch)["rconf"]
-        assert list(p.rconf) == want and len(p.rconf) == 24
-        assert want[:6] == m.config["rconf"]  # the IK stage's six fields, padded to the DX100's 24
-        assert ins.op == {"MoveJ": "MOVJ", "MoveL": "MOVL"}[type(m.instruction).__name__]
+        rconf = post.configuration(job.spec, m.joints, m.branch)["rconf"]
+        assert len(rconf) == 24 and rconf[6:] == [0] * 18  # the DX100's 24 fields
+        assert got.target.config == tuple(rconf[:6]) == post.config_of(job.spec, m.joints, m.branch)
+        assert got.kind == type(m.instruction).__name__
+
+
+def test_the_rconf_field_count_is_checked_against_the_dialect(obst):
+    """The file rule: a DX100 job with the NX100's six RCONF fields differs (code "file")."""
+    _, _, job, files = obst
+    (name, text), = files.items()
+    bad = text.replace("///RCONF 0,0,0,0,0,0," + "0," * 17 + "0\r\n", "///RCONF 0,0,0,0,0,0\r\n", 1)
+    assert bad != text
+    diffs = compare(job, {name: bad})
+    assert [d.code for d in diffs] == ["file"] and "6 fields; 24 expected on DX100" in str(diffs[0])
 
 
 def test_round_trip_detects_changes(obst):
     _, _, job, files = obst
     (name, text), = files.items()
     bad = text.replace("C00001=470.000,", "C00001=470.002,", 1)
-    assert bad != text and any("C00001" in p for p in compare(job, {name: bad}))
+    assert bad != text and [(d.code, d.at.line) for d in compare(job, {name: bad})] == [("target", 10)]
     bad = text.replace("///RCONF 0,0,0", "///RCONF 1,0,0", 1)
-    assert bad != text and any("RCONF" in p for p in compare(job, {name: bad}))
+    assert bad != text and {d.code for d in compare(job, {name: bad})} == {"config"}
 
 
 def test_home_is_a_cartesian_movj_to_fk_home_with_its_rconf(obst):
     _, report, job, files = obst
-    jb, instructions = read_jbi(text_of(files), "DX100")
-    first = next(i for i in instructions if i.op.startswith("MOV"))
-    assert first.op == "MOVJ"
+    (name, text), = files.items()
+    first = read_inform(text, name, pl_mm=job.pl_mm).moves[0]
+    assert first.kind == "MoveJ" and first.joints is None and first.check_config
     spec = job.spec
     q = np.asarray(report.solved.program.home)
     T_R_F = Kinematics(spec).fk(q)
-    p = jb.positions[first.args["pos"]]
-    T = cv.pose_from_motoman(p.values[:3], p.values[3:6])
-    np.testing.assert_allclose(T, T_R_F @ report.solved.program.tool, atol=1e-6)
+    np.testing.assert_allclose(first.target.T_B_T, T_R_F @ report.solved.program.tool, atol=1e-6)
     sol = next(s for s in solve(spec, T_R_F) if np.allclose(s.joints, q, atol=1e-6))
-    assert list(p.rconf) == InformPost().configuration(spec, sol.joints, sol.branch)["rconf"]
+    assert first.target.config == InformPost().config_of(spec, sol.joints, sol.branch)
+    assert InformPost().written_kind(report.solved.motions[0].instruction) == "MoveJ"
 
 
 def test_speeds_and_position_levels(obst):
@@ -170,18 +180,22 @@ def test_user_frame_arcs_loop_and_io():
     assert validate_jbi(text, "DX100") == [] and compare(job, files) == []
     assert "///USER 1\r\n///TOOL 1\r\n///POSTYPE USER\r\n///RECTAN\r\n///RCONF " in text
     assert "///POSTYPE BASE" not in text
-    jb, ins = read_jbi(text, "DX100")
-    ops = [i.op for i in ins if i.op not in ("COMMENT",)]
-    assert ops[:4] == ["NOP", "MOVJ", "SET", "LABEL"]
+    ops = [s.split()[0] for s in text.split("\r\n")[text.split("\r\n").index("NOP"):] if s and s[0] != "'"]
+    assert ops[:4] == ["NOP", "MOVJ", "SET", "*L1"]
     assert ops[-4:] == ["INC", "JUMP", "MOVJ", "END"]
-    assert [i.args for i in ins if i.op == "JUMP"] == [{"label": "L1", "var": "I000", "count": 3}]
+    assert "INC I000\r\nJUMP *L1 IF I000<3\r\n" in text
     # MOVC triples: start (the current point again), circle point, end; consecutive arcs split by a MOVL
     seq = "".join({"MOVC": "C", "MOVL": "L", "MOVJ": "J"}.get(o, "") for o in ops)
     assert seq == "JJL" + "CCC" + "L" + "CCC" + "J"
-    movc = [i for i in ins if i.op == "MOVC"]
-    assert jb.positions[movc[0].args["pos"]].values == jb.positions[
-        [i for i in ins if i.op == "MOVL"][0].args["pos"]].values
     assert "DOUT OT#(3) ON\r\nWAIT IN#(4)=ON T=2.00\r\nTIMER T=0.25\r\nDOUT OT#(3) OFF\r\n" in text
+    # read: three cycles of MoveJ, MoveL, (MoveL to the start,) MoveC, (the separator,) MoveC
+    steps = read_inform(text, "SYNTH.JBI").steps
+    kinds = [s.kind if isinstance(s, Move) else type(s).__name__ for s in steps]
+    cycle = ["MoveJ", "MoveL", "MoveL", "MoveC", "MoveL", "MoveC", "SetOut", "WaitIn", "Dwell", "SetOut"]
+    assert kinds == ["MoveJ"] + cycle * 3 + ["MoveJ"]
+    arcs = [s for s in steps if isinstance(s, Move) and s.kind == "MoveC"]
+    assert [len(a.speed_data) for a in arcs[:2]] == [1, 2]  # the second arc states its separator too
+    assert len([s for s in steps if isinstance(s, SetOut)]) == 6
 
 
 def test_no_frame_means_base_coordinates_and_no_user():
@@ -193,8 +207,12 @@ def test_no_frame_means_base_coordinates_and_no_user():
 def test_rconf_is_written_only_when_it_changes():
     job = synthetic_job()
     text = text_of(render(job))
-    jb, _ = read_jbi(text, "DX100")
-    seq = [p.rconf for p in sorted(jb.positions.values(), key=lambda p: p.number)]
+    seq, rconf = [], None
+    for s in text.split("\r\n//INST")[0].split("\r\n"):
+        if s.startswith("///RCONF "):
+            rconf = s
+        elif s.startswith("C"):
+            seq.append(rconf)
     changes = 1 + sum(a != b for a, b in zip(seq, seq[1:], strict=False))
     assert text.count("///RCONF ") == changes
 
@@ -224,3 +242,27 @@ def test_rconf_field_order_follows_the_manual():
         assert r[0] == cv.motoman_flip(s.joints[3])
         assert r[1] == int(s.branch.elbow_down) and r[2] == int(s.branch.rear)
         assert len(r) == 24 and r[6:] == [0] * 18
+
+
+def test_render_program_writes_the_cell_s_dialect(tmp_path):
+    """cell.toml [program] dialect = "NX100" on the MH5 (a DX100 by its robot.toml): the job
+    render_program writes from the report has the NX100's six RCONF fields and two decimals of angle,
+    and reads back without a difference."""
+    import shutil
+
+    from olpsim import pipeline
+    from olpsim.codegen import render_program
+
+    d = tmp_path / "nx"
+    shutil.copytree(ROOT / "examples" / "obstacle_path", d)
+    toml = (d / "cell.toml").read_text()
+    (d / "cell.toml").write_text(toml.replace("[program]\n", '[program]\ndialect = "NX100"\n', 1))
+    cell = pipeline.read(d)
+    report = check(cell, replay=False)
+    files = render_program(report, cell, environ=EPOCH)
+    text = text_of(files)
+    assert "'robot motoman_mh5 NX100\r\n" in text and validate_jbi(text, "NX100") == []
+    rconf = re.findall(r"^///RCONF (.*)\r$", text, flags=re.M)
+    assert rconf and all(len(r.split(",")) == 6 for r in rconf)
+    assert re.search(r"^C00001=[-\d.]+,[-\d.]+,[-\d.]+,-?\d+\.\d\d,-?\d+\.\d\d,-?\d+\.\d\d\r$", text, flags=re.M)
+    assert pipeline.readback(report, cell, files) == []

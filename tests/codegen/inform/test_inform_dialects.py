@@ -50,3 +50,26 @@ def test_program_names_are_checked_whole():
             upper_name(bad, 8, "job name", "NX100")
     with pytest.raises(CodegenError, match="the NX100 allows at most 8"):
         job_name("PICKPLACE", "NX100")
+
+
+def test_an_unknown_dialect_in_cell_toml_exits_2_naming_the_key(tmp_path, capsys):
+    """The INFORM post's check_cell: cell.toml [program] dialect is one of the table's controllers
+    (before any stage runs: exit 2, the key named); a known one is taken."""
+    import shutil
+
+    from olpsim import pipeline
+    from olpsim.cli import main
+    from olpsim.errors import InputError
+    from olpsim.scene import examples_dir
+
+    d = tmp_path / "cell"
+    shutil.copytree(examples_dir() / "obstacle_path", d)
+    toml = (d / "cell.toml").read_text()
+    (d / "cell.toml").write_text(toml.replace("[program]\n", '[program]\ndialect = "XRC"\n', 1))
+    assert main(["plan", str(d)]) == 2
+    err = capsys.readouterr().err
+    assert "program.dialect" in err and "'XRC' is not a known Motoman controller; known: NX100, DX100" in err
+    with pytest.raises(InputError, match="program.dialect"):
+        pipeline.read(d)
+    (d / "cell.toml").write_text(toml.replace("[program]\n", '[program]\ndialect = "DX200"\n', 1))
+    assert pipeline.read(d).config.dialect == "DX200"

@@ -17,7 +17,9 @@ from _mutate import lines_mutated
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from olpsim.codegen.inform.jbi import JbiError, check_jbi, read_jbi, validate_jbi
+from olpsim.codegen.inform.jbi import JbiError, check_jbi, validate_jbi
+from olpsim.codegen.inform.reader import read_inform
+from olpsim.codegen.model import ProgramReadError
 from olpsim.codegen.rapid.read import RapidReadError, read_rapid
 from olpsim.errors import InputError
 from olpsim.scene._tables import _key_text
@@ -195,9 +197,9 @@ def _jbi_ok(text: str) -> None:
     else:
         assert not problems and job is not None
         try:
-            read_jbi(text)
-        except JbiError as e:
-            assert "line" in str(e), str(e)
+            read_inform(text)
+        except ProgramReadError as e:
+            assert str(e).startswith("JOB.JBI:"), str(e)  # file:line
 
 
 @settings(max_examples=300)
@@ -260,7 +262,7 @@ JBI_STATEMENTS = ["MOVJ C00000 VJ={n}", "MOVL C00000 V={n} PL={n}", "TIMER T={n}
 
 
 @given(st.sampled_from(JBI_STATEMENTS), num_text)
-@example("SET I000 {n}", "9" * 5000)  # read_jbi: int() of 5000 digits raised ValueError
+@example("SET I000 {n}", "9" * 5000)  # the reader: int() of 5000 digits raised ValueError
 @example("JUMP *L1 IF I000<{n}", "9" * 5000)
 @example("DOUT OT#({n}) ON", "9" * 5000)
 def test_jbi_statements_with_hostile_numbers(template, n):

@@ -9,8 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from olpsim.codegen import job_from_report, render
-from olpsim.codegen.readback import compare
+from olpsim.codegen import compare, job_from_report, render
 from olpsim.findings import line
 from olpsim.pipeline import check as verify
 from olpsim.scene import load_cell
@@ -106,8 +105,7 @@ def test_two_fixtures_rapid_every_target_lands_where_the_cad_put_it(tmp_path):
 
 
 def test_two_fixtures_inform_user_frames_numbered_by_cell_toml(tmp_path):
-    from olpsim.codegen.inform.jbi import read_jbi
-    from olpsim.conventions import pose_from_motoman
+    from olpsim.codegen.inform.reader import read_inform
 
     c = _two_fixtures(tmp_path, robot="motoman_gp7", frames="[frames]\nframe_right = 1\n")
     r = verify(c, replay=False)
@@ -116,16 +114,16 @@ def test_two_fixtures_inform_user_frames_numbered_by_cell_toml(tmp_path):
     files = render(job)
     assert compare(job, files) == []
     text = next(iter(files.values()))
-    jb, ins = read_jbi(text, "YRC1000")  # the GP7's dialect
+    moves = read_inform(text).moves
     frames = dict(r.solved.program.frames)
     numbers = {"frame_right": 1, "frame_left": 2}  # cell.toml gives 1 to frame_right; frame_left the next
     for name, k in numbers.items():
         assert f"'USER {k} = {name} (base):" in text
-    targets = [jb.positions[s.args["pos"]] for s in ins if s.op == "MOVJ"][1:-1]  # home at both ends
-    assert [p.user for p in targets] == [2, 2, 1, 1]
+    targets = [m for m in moves if m.kind == "MoveJ"][1:-1]  # home at both ends
+    assert [m.frame for m in targets] == ["UF#2", "UF#2", "UF#1", "UF#1"]
     by_number = {k: name for name, k in numbers.items()}
-    for p, want in zip(targets, _expected_T_R_T(c, r), strict=True):
-        got = np.asarray(frames[by_number[p.user]]) @ pose_from_motoman(p.values[:3], p.values[3:6])
+    for m, want in zip(targets, _expected_T_R_T(c, r), strict=True):
+        got = np.asarray(frames[by_number[int(m.frame[3:])]]) @ m.target.T_B_T
         assert np.abs(got[:3, 3] - want[:3, 3]).max() < 1e-6
 
 

@@ -160,10 +160,13 @@ def test_dialect_override_from_cell_toml(tmp_path):
     c0 = [ln for ln in text.split("\r\n") if ln.startswith("C00001=")][0]
     assert all(len(v.split(".")[1]) == 2 for v in c0.split("=")[1].split(",")[3:])
     check_jbi(text, dialect="NX100")
-    with pytest.raises(InputError, match="program.dialect"):
-        config_from_dict({"robot": "abb_irb120", "program": {"dialect": "NX100"}})
-    with pytest.raises(InputError, match="known: NX100"):
-        config_from_dict({"robot": "motoman_mh5", "program": {"dialect": "NX999"}})
+    from olpsim.codegen import post_for
+
+    # checked by the posts of the cell's languages (check_cell), when the pipeline reads the cell
+    with pytest.raises(InputError, match="program.dialect: a rapid controller has no dialect"):
+        post_for("rapid").check_cell(config_from_dict({"robot": "abb_irb120", "program": {"dialect": "NX100"}}))
+    with pytest.raises(InputError, match="program.dialect: 'NX999' is not a known Motoman controller; known: NX100"):
+        post_for("inform").check_cell(config_from_dict({"robot": "motoman_mh5", "program": {"dialect": "NX999"}}))
 
 
 def test_emit_report_dir_gets_html_and_ordinary_permissions(tmp_path):

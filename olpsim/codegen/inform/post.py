@@ -29,9 +29,10 @@ Decisions:
   ``///TOOL 1`` for its tool: the controller's user-frame and tool files must hold
   them (the job's comment lines print both). Tool 1, not 0, so the job does not
   rely on the default tool. NX100 allows 0-23 for both.
-- ``///RCONF`` values (:meth:`InformPost.configuration`) come from the verified joints and
-  their branch bits (``SolvedMotion.branch``; the manual's fields l..q, then the dialect's
-  unused zeros, :func:`olpsim.conventions.motoman_rconf`); RCONF is
+- ``///RCONF`` values come from the verified joints and their branch bits
+  (``SolvedMotion.branch``): the manual's fields l..q (:meth:`InformPost.config_of`, one encoding,
+  :func:`.rconf.rconf`, which the reader hands on and ``verify --program`` matches), then the
+  dialect's unused zeros; RCONF is
   sticky, so it is written before the first position and before every position
   whose RCONF differs from the one in force.
 - Angles: 4 decimals on DX100 and later (files for those controllers carry 4;
@@ -56,6 +57,9 @@ Decisions:
 - Signals: ``DOUT OT#(n)``, ``WAIT IN#(n)=ON`` with n from cell.toml.
 - Notes for the report (:meth:`InformPost.notes`): the positions whose RCONF does not
   single out the verified solution (:mod:`.rconf`).
+- Read-back (:mod:`olpsim.codegen.roundtrip`): the job's one reader (:mod:`.reader`) and what the
+  job states (:meth:`InformPost.statement`, ``tool_statement``, ``frame_statements``); the file
+  rules (validator with the dialect, header, unused RCONF fields) are :func:`.jbi.file_differences`.
 """
 
 from __future__ import annotations

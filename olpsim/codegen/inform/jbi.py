@@ -63,9 +63,7 @@ class Job:
     name: str
     npos: tuple[int, ...]
     positions: dict  # name -> Position
-    header: dict  # ///DATE, ///COMM, ///ATTR, ///GROUP1 ... -> text
-    lines: tuple[str, ...]  # the //INST instruction lines, NOP .. END
-    first_line: int  # line number of NOP
+    header: dict  # ///DATE, ///COMM, ///ATTR, ///GROUP1 ... -> (text, line)
 
 
 def _split_lines(text: str, problems: list) -> list[str]:
@@ -175,7 +173,7 @@ def _parse(text: str, dialect: str | None, problems: list) -> Job | None:
     header: dict = {}
     while i < n and at(i).startswith("///"):
         key, _, val = at(i)[3:].partition(" ")
-        header[key.lstrip("/")] = val.strip()
+        header[key.lstrip("/")] = (val.strip(), i + 1)
         if key == "DATE" and not _DATE.match(val.strip()):
             problems.append(f"line {i + 1}: ///DATE must be YYYY/MM/DD HH:MM, got {val.strip()!r}")
         if key == "COMM" and len(val.strip()) > 32:
@@ -195,7 +193,7 @@ def _parse(text: str, dialect: str | None, problems: list) -> Job | None:
             nm = f"{ref.group(1)}{ref.group(2)}"
             if nm not in positions:
                 problems.append(f"line {first + k}: {nm} is not defined in //POS")
-    return Job(name, npos, positions, header, tuple(body), first)
+    return Job(name, npos, positions, header)
 
 
 def _code_part(s: str) -> str:
@@ -249,8 +247,9 @@ def file_differences(files: Mapping[str, str], dialect: str, name: str,
             if p.rconf and any(p.rconf[6:]):
                 add(f"line {p.line}: {p.name} under ///RCONF {','.join(map(str, p.rconf))}", "unused fields 0")
         for key, value in header.items():
-            if value is not None and job.header.get(key) != value:
-                add(f"line {job.first_line}: ///{key} {job.header.get(key)}", f"///{key} {value}")
+            got, line = job.header.get(key, (None, max((ln for _, ln in job.header.values()), default=1)))
+            if value is not None and got != value:
+                add(f"line {line}: ///{key} {got}", f"///{key} {value}")
         for key in sorted(set(job.header) - set(header)):
-            add(f"line {job.first_line}: ///{key} {job.header[key]}", None)
+            add(f"line {job.header[key][1]}: ///{key} {job.header[key][0]}", None)
     return out

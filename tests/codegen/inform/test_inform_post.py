@@ -103,6 +103,8 @@ def test_round_trip_detects_changes(obst):
     assert bad != text and [(d.code, d.at.line) for d in compare(job, {name: bad})] == [("target", 10)]
     bad = text.replace("///RCONF 0,0,0", "///RCONF 1,0,0", 1)
     assert bad != text and {d.code for d in compare(job, {name: bad})} == {"config"}
+    bad = text.replace("///ATTR SC,RW", "///ATTR SC,RO", 1)  # a header line: a file rule, at its line
+    assert [(d.code, str(d.at)) for d in compare(job, {name: bad})] == [("file", "OBSTPATH.JBI:251")]
 
 
 def test_home_is_a_cartesian_movj_to_fk_home_with_its_rconf(obst):

@@ -229,3 +229,24 @@ def test_render_program_writes_the_cell_s_dialect(tmp_path):
     assert rconf and all(len(r.split(",")) == 6 for r in rconf)
     assert re.search(r"^C00001=[-\d.]+,[-\d.]+,[-\d.]+,-?\d+\.\d\d,-?\d+\.\d\d,-?\d+\.\d\d\r$", text, flags=re.M)
     assert pipeline.readback(report, cell, files) == []
+
+
+@pytest.mark.parametrize(("wait", "refused"), [("0.004", True), ("0.01", False), ("0", False)])
+def test_a_dwell_below_the_timer_s_resolution_is_refused_at_cell_toml(wait, refused, tmp_path):
+    """TIMER T= states 0.01 s at the finest (wait_resolution_s): a shorter dwell would be written as
+    none, so cell.toml refuses it naming the key (exit 2), before anything is planned."""
+    import shutil
+
+    from olpsim import pipeline
+    from olpsim.errors import InputError
+
+    d = tmp_path / "cell"
+    shutil.copytree(ROOT / "examples" / "hp6_pick", d)
+    toml = (d / "cell.toml").read_text()
+    assert toml.count("wait_s = 0.5\n") == 2
+    (d / "cell.toml").write_text(toml.replace("wait_s = 0.5\n", f"wait_s = {wait}\n", 1))
+    if refused:
+        with pytest.raises(InputError, match=r"operations\.A\.wait_s: 0\.004 s would be written as no wait"):
+            pipeline.read(d)
+    else:
+        assert pipeline.read(d).config.operation("A").wait_s == float(wait)

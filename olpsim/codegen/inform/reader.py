@@ -43,7 +43,7 @@ _COND = re.compile(r"^(B|I|D)(\d{3})(<=|>=|<>|<|>|=)([-+]?\d+)$")
 _OTHER_POSITIONS = {"BC": "a base-axis position (BC)", "EC": "a station-axis position (EC)",
                     "P": "a position variable (P)", "BP": "a base-axis position variable (BP)",
                     "EX": "a station-axis position variable (EX)"}
-_POS_REF = re.compile(r"^(BC|EC|BP|EX)\d+$")
+_POS_REF = re.compile(r"^(BC|EC|BP|EX|P)\d+$")
 
 
 def _inst_header(s: str, where: str) -> None:
@@ -209,7 +209,9 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
             frames_used[frame] = None
             return pose, None, f"TOOL{tl}", frame
         if ref not in pulses:
-            raise err(i, f"{ref} is not defined in //POS")
+            e = _POS_REF.match(ref.upper())
+            raise err(i, f"{ref}: {_OTHER_POSITIONS[e.group(1)]} is outside the subset olpsim reads" if e else
+                      f"{ref} is not defined in //POS")
         vals, ln, tl = pulses[ref]
         tools_used[f"TOOL{tl}"] = None
         if pulses_per_deg is None:
@@ -264,8 +266,8 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
             for p in parts[2:]:
                 e = _POS_REF.match(p.upper())
                 if e:
-                    raise err(i, f"{p}: {_OTHER_POSITIONS[e.group(1)]} in a move is outside the subset olpsim reads "
-                                 "(external axes are not modelled yet)")
+                    raise err(i, f"{p}: {_OTHER_POSITIONS[e.group(1)]} in a move is outside the subset olpsim reads"
+                              + (" (external axes are not modelled yet)" if e.group(1) != "P" else ""))
             pose, joints, tname, frame = position(parts[1], i)
             parts_of[i] = " ".join(parts)
             allowed = {"VJ", "PL"} if op == "MOVJ" else {"V", "VR", "PL"}

@@ -248,9 +248,7 @@ class InformPost(PostProcessor):
 
     # -- positions ------------------------------------------------------------------
     def position(self, frame: str, T_B_T, rconf, what: str) -> str:
-        rconf = [int(v) for v in rconf]
-        if len(rconf) != self.n_rconf:
-            raise CodegenError(f"{what}: RCONF has {len(rconf)} fields, the {self.dialect} needs {self.n_rconf}")
+        rconf = [int(v) for v in rconf]  # the dialect's field count (rconf_of)
         user = self.frame_numbers.get(frame)
         state = (user, "USER" if user is not None else "BASE")
         if state != self.state:

@@ -61,16 +61,12 @@ def _inst_header(s: str, where: str) -> None:
 def _separator(steps: list[Step], start: Pose, frame: str) -> Move | None:
     """The MOVL between two arcs (the post's rule for consecutive arcs): the last step a linear move
     to ``start``, an arc's end at ``start`` before it; None when the steps do not end so."""
-    if len(steps) < 2:
-        return None
-    before, sep = steps[-2], steps[-1]
+    before, sep = ([None, None] + steps)[-2:]
     if not (isinstance(sep, Move) and isinstance(before, Move) and sep.kind == "MoveL" and before.kind == "MoveC"):
         return None
-    if sep.target is None or before.target is None or not sep.frame == before.frame == frame:
-        return None
-    same = np.allclose(sep.target.T_B_T, start.T_B_T, atol=1e-12) and np.allclose(before.target.T_B_T, start.T_B_T,
-                                                                                    atol=1e-12)
-    return sep if same else None
+    ends = (m.target for m in (sep, before))
+    at_start = all(p is not None and np.allclose(p.T_B_T, start.T_B_T, atol=1e-12) for p in ends)
+    return sep if at_start and sep.frame == before.frame == frame else None
 
 
 def _num(text: str, where: str) -> float:

@@ -91,8 +91,7 @@ except TypeError:
     rep = verify(cell, spec, replay=replay)
     t["checks"] = time.perf_counter() - t0
 t0 = time.perf_counter()
-from olpsim.codegen import job_from_report, post_for
-from olpsim.codegen.readback import compare
+from olpsim.codegen import compare, job_from_report, post_for
 if rep.ok:
     job = job_from_report(rep, cell, spec=spec)
     files = post_for(spec.language).render(job)

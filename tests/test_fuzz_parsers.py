@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from olpsim.codegen.inform.jbi import JbiError, check_jbi, validate_jbi
 from olpsim.codegen.inform.reader import read_inform
 from olpsim.codegen.model import ProgramReadError
-from olpsim.codegen.rapid.read import RapidReadError, read_rapid
+from olpsim.codegen.rapid.reader import read_rapid
 from olpsim.errors import InputError
 from olpsim.scene._tables import _key_text
 from olpsim.scene.config import CellConfig, config_from_dict, load_config
@@ -162,11 +162,11 @@ def _lines_mutated(text: str, sep: str):
 
 def _rapid_ok(text: str) -> None:
     try:
-        mod = read_rapid(text)
-    except RapidReadError as e:
-        assert "\n" not in str(e) and "\r" not in str(e), str(e)
+        prog = read_rapid(text, "M.mod")
+    except ProgramReadError as e:
+        assert "\n" not in str(e) and "\r" not in str(e) and str(e).startswith("M.mod"), str(e)
     else:
-        assert mod.name and mod.proc
+        assert prog.name
 
 
 @settings(max_examples=300)

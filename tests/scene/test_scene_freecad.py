@@ -80,8 +80,7 @@ def _expected_T_R_T(c, r) -> list[np.ndarray]:
 
 
 def test_two_fixtures_rapid_every_target_lands_where_the_cad_put_it(tmp_path):
-    from olpsim.codegen.rapid.read import read_rapid
-    from olpsim.conventions import pose_from_abb
+    from olpsim.codegen.rapid.reader import read_rapid
 
     c = _two_fixtures(tmp_path)
     assert {s.name: s.frame for s in c.steps} == {"step_1": "frame_left", "step_2": "frame_left",
@@ -91,15 +90,12 @@ def test_two_fixtures_rapid_every_target_lands_where_the_cad_put_it(tmp_path):
     job = job_from_report(r, c)
     files = render(job)
     assert compare(job, files) == []
-    mod = read_rapid(next(iter(files.values())))
-    rob, wobj = mod.of_type("robtarget"), mod.of_type("wobjdata")
-    assert sorted(wobj) == ["frame_left", "frame_right"]  # one work object per frame, named after it
-    moves = [s for s in mod.statements if s.op == "MoveJ"]
-    assert [s.args["wobj"] for s in moves] == ["frame_left"] * 2 + ["frame_right"] * 2
+    prog = read_rapid(next(iter(files.values())))
+    assert sorted(f.name for f in prog.frames) == ["frame_left", "frame_right"]  # one work object per frame
+    moves = [m for m in prog.moves if m.kind == "MoveJ"]
+    assert [m.frame for m in moves] == ["frame_left"] * 2 + ["frame_right"] * 2
     for st, want in zip(moves, _expected_T_R_T(c, r), strict=True):
-        T_R_B = pose_from_abb(*wobj[st.args["wobj"]][3])
-        (name,) = st.args["targets"]
-        got = T_R_B @ pose_from_abb(rob[name][0], rob[name][1])
+        got = prog.frame(st.frame).T_R_B @ st.target.T_B_T
         assert np.abs(got[:3, 3] - want[:3, 3]).max() < 1e-6  # 0.001 mm
         assert np.abs(got[:3, :3] - want[:3, :3]).max() < 1e-5
 

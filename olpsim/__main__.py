@@ -1,9 +1,7 @@
-import sys
-
 from . import interrupt
 
 interrupt.install()  # before the command line's imports: a Ctrl-C from here on ends the run as olpsim says
 
 from .cli import console  # noqa: E402
 
-sys.exit(console())
+console()  # ends the process (olpsim/cli/_exit.py)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from ..errors import OlpsimError
 from ..interrupt import Terminated, received
@@ -72,8 +73,16 @@ def quiet_numeric_warnings() -> None:
         warnings.filterwarnings("ignore", category=RuntimeWarning)
 
 
-def console() -> int:
-    """The ``olpsim`` command (console script and ``python -m olpsim``).
+def console() -> NoReturn:
+    """The ``olpsim`` command (console script and ``python -m olpsim``): :func:`run_command`, then the
+    process ends with its status, without the interpreter's teardown (:func:`olpsim.cli._exit.end`)."""
+    from ._exit import end
+
+    end(run_command())
+
+
+def run_command() -> int:
+    """The command's run, up to its exit status (:func:`console` without the end of the process).
 
     SIGINT and SIGTERM end the run within a fraction of a second, with the STEP reader's child and
     without writing a file: exit 130 and 143 (:mod:`olpsim.interrupt`)."""
@@ -106,11 +115,12 @@ def console() -> int:
 
 
 def _leave(status: int) -> None:
-    """An interrupted run ends with ``status`` through the interpreter's ordinary exit (multiprocessing
-    and the other libraries clean up), with SIGINT blocked from here on. A library that runs Python
-    code through ``PyRun_String`` while importing (pybind11's ``exec``) leaves a KeyboardInterrupt
-    raised there marked as unhandled, and Python then ends itself by sending SIGINT to itself
-    (``exit_sigint``): blocked, that signal cannot end it, and the exit status is 130 as ours."""
+    """An interrupted run ends with ``status`` (:func:`olpsim.cli._exit.end`: multiprocessing and the
+    other libraries clean up), with SIGINT blocked from here on, so that a second Ctrl-C cannot cut
+    that clean-up short. (Before the command ended with ``os._exit``: a library that runs Python
+    code through ``PyRun_String`` while importing, pybind11's ``exec``, leaves a KeyboardInterrupt
+    raised there marked as unhandled, and the interpreter's ordinary exit then ended itself by
+    sending SIGINT to itself, ``exit_sigint``; blocked, that signal could not end it.)"""
     import signal
 
     if hasattr(signal, "pthread_sigmask"):

@@ -1,0 +1,116 @@
+"""The cold command's time, and what ending it with ``os._exit`` saves (issue 29 item 12).
+
+    python bench/bench_exit.py [--pairs 7] [--write]     # --write: update the section in bench/RESULTS.md
+
+Each row is a fresh process timed from start to exit, as a user runs it, ``--pairs`` times:
+
+- *before*: the command's whole run (:func:`olpsim.cli.run_command`), then the interpreter's
+  ordinary exit, with its teardown (every extension module unloaded: OpenCASCADE's bindings,
+  MuJoCo, Pinocchio, coal);
+- *after*: the same run ending as ``olpsim`` now ends (:func:`olpsim.cli.console`: the clean-up,
+  then ``os._exit``).
+
+The two run pair by pair, alternately first, and the ratio is taken within each pair (the machine is
+shared: a pair sees the same load). Beside them the floor: ``python -c 'import OCP.STEPControl'``,
+the CAD kernel's import alone, with the ordinary exit and with ``os._exit`` (what the kernel's
+teardown alone costs). Medians over the pairs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PY = sys.executable
+RUN_DIR = Path(tempfile.gettempdir())  # never the checkout: -c puts the working directory on sys.path
+BEFORE = "import sys; sys.argv[0] = 'olpsim'; from olpsim.cli import run_command; sys.exit(run_command())"
+AFTER = "import sys; sys.argv[0] = 'olpsim'; from olpsim.cli import console; console()"
+FLOOR_BEFORE = "import OCP.STEPControl"
+FLOOR_AFTER = "import os, OCP.STEPControl; os._exit(0)"
+
+
+def once(argv: list[str], env: dict) -> float:
+    t = time.perf_counter()
+    p = subprocess.run(argv, capture_output=True, env=env, cwd=RUN_DIR, timeout=600, check=False)
+    took = time.perf_counter() - t
+    if p.returncode != 0:
+        raise SystemExit(f"{argv}: exit {p.returncode}\n{p.stderr.decode(errors='replace')}")
+    return took
+
+
+def pairs(before: list[str], after: list[str], n: int, env: dict) -> tuple[list[float], list[float]]:
+    b, a = [], []
+    for i in range(n):
+        if i % 2:
+            a.append(once(after, env))
+            b.append(once(before, env))
+        else:
+            b.append(once(before, env))
+            a.append(once(after, env))
+    return b, a
+
+
+def row(what: str, b: list[float], a: list[float]) -> str:
+    ratios = [x / y for x, y in zip(b, a, strict=True)]
+    return (f"| {what} | {statistics.median(b):.2f} | {statistics.median(a):.2f} | "
+            f"{statistics.median(b) - statistics.median(a):.2f} | **{statistics.median(ratios):.2f}×** | "
+            f"{min(ratios):.2f}-{max(ratios):.2f}× |")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--pairs", type=int, default=7)
+    ap.add_argument("--write", action="store_true")
+    args = ap.parse_args(argv)
+    t_all = time.perf_counter()
+    tmp = Path(tempfile.mkdtemp(prefix="olpsim_bench_exit_"))
+    env = dict(os.environ, SOURCE_DATE_EPOCH="1767225600",
+               PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    env.pop("OLPSIM_NO_FORK", None)
+    pick = str(ROOT / "examples" / "pick_place")
+    commands = [
+        ("`olpsim emit` examples/pick_place", ["emit", pick, "--out", str(tmp / "out"), "--overwrite"]),
+        ("`olpsim inspect` examples/pick_place", ["inspect", pick]),
+    ]
+    lines = ["## Ending a command (issue 29)", "",
+             f"Run {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, CPython {platform.python_version()}, "
+             f"{platform.system()} {platform.release()}, {os.cpu_count()} cores (shared). `python bench/bench_exit.py "
+             f"--pairs {args.pairs}`: {args.pairs} pairs per row, each pair *before* (the command's run, then the "
+             "interpreter's ordinary exit and teardown) and *after* (the same run ending as `olpsim` now ends: its "
+             "clean-up, then `os._exit`, olpsim/cli/_exit.py), alternately first; the ratio is taken within each "
+             "pair. Wall seconds from process start to exit, medians.", "",
+             "| run | before s | after s | saved s | before / after (median of pairs) | range |",
+             "|---|---|---|---|---|---|"]
+    try:
+        for what, cmd in commands:
+            b, a = pairs([PY, "-c", BEFORE, *cmd], [PY, "-c", AFTER, *cmd], args.pairs, env)
+            lines.append(row(what, b, a))
+        b, a = pairs([PY, "-c", FLOOR_BEFORE], [PY, "-c", FLOOR_AFTER], args.pairs, env)
+        lines.append(row("floor: `python -c 'import OCP.STEPControl'`", b, a))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    lines += ["", "The floor is the CAD kernel's import alone; its *before - after* is what unloading OpenCASCADE's "
+              "bindings costs at the interpreter's exit. The command's own *before - after* is that and the "
+              "other libraries' teardown (MuJoCo, Pinocchio, coal, trimesh, scipy).", "",
+              f"Total {time.perf_counter() - t_all:.0f} s.", ""]
+    text = "\n".join(lines)
+    print(text)
+    if args.write:
+        sys.path.insert(0, str(ROOT / "bench"))
+        from bench_sections import write_section
+
+        write_section(ROOT / "bench" / "RESULTS.md", "## Ending a command (issue 29)", text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

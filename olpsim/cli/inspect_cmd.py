@@ -33,7 +33,8 @@ def cell_to_json(cell) -> dict:
         "frames": [{"name": f.name, **_pose(f.T_U_B), "marker_triangles": f.marker.n_triangles} for f in cell.frames],
         "steps": [{"name": s.name, "number": s.number, "ops": s.ops, "frame": s.frame, **_pose(s.T_U_T)}
                   for s in cell.steps],
-        "vias": [{"name": v.name, "before": v.number, "k": v.index, "frame": v.frame, **_pose(v.T_U_T)}
+        "vias": [{"name": v.name, "before": None if v.slot == "home" else v.number, "slot": v.slot, "k": v.index,
+                  "frame": v.frame, **_pose(v.T_U_T)}
                  for v in cell.vias],
         "paths": [{"name": p.name, "number": p.number, "ops": p.ops,
                    "segments": [{"kind": g.kind, "start_mm": g.start * 1000.0, "end_mm": g.end * 1000.0,
@@ -71,7 +72,9 @@ def _print_text(cell, j: dict) -> None:
         print(f"step {s['number']:<3}    {s['name']}  ops {s['ops'] or '-'}  target {_xyzq(s)}{held}")
     for v in j["vias"]:
         held = f"  in {v['frame']}" if v["frame"] else ""
-        print(f"via {v['before']:<3}     {v['name']}  before {v['before']}, #{v['k']}  target {_xyzq(v)}{held}")
+        where = {"": f"{v['before']}", "home": "home"}.get(v["slot"], f"{v['before']}'s {v['slot']} stroke")
+        n = "-" if v["before"] is None else v["before"]
+        print(f"via {n:<3}     {v['name']}  before {where}, #{v['k']}  target {_xyzq(v)}{held}")
     for p, cp in zip(j["paths"], cell.paths, strict=True):
         print(f"path {p['number']:<3}    {p['name']}  ops {p['ops'] or '-'}  {len(p['segments'])} segment(s), "
               f"{num(cp.length * 1000.0, 1)} mm{' closed' if cp.closed else ''}, "

@@ -56,7 +56,8 @@ def to_json(result, written: str | None, final, spec=None) -> dict:
             "planner": None if m.plan is None else {
                 "name": m.plan.planner, "status": m.plan.status, "raw_states": m.plan.raw_states,
                 "raw_length_rad": round(m.plan.raw_length, 6)},
-            "vias": [{"name": v.name, "before_step": v.number, "k": v.index, "xyz_mm": _mm(v.T_U_F),
+            "vias": [{"name": v.name, "before_step": None if v.slot == "home" else v.number, "slot": v.slot,
+                      "k": v.index, "xyz_mm": _mm(v.T_U_F),
                       "quat_wxyz": [round(float(c), 6) for c in sp.matrix_to_quat(v.T_U_F[:3, :3])],
                       "joints_deg": pendant_deg(v.joints)} for v in m.vias],
         })
@@ -93,8 +94,9 @@ def text(result, written: str | None, final, spec=None) -> str:
         for v in mj["vias"]:
             x, y, z = v["xyz_mm"]
             q = ", ".join(f"{c:.6f}" for c in v["quat_wxyz"])
-            lines.append(f"    {v['name']:<10} X {x:9.3f} Y {y:9.3f} Z {z:9.3f}  Q[{q}]  "
-                         f"(before step {v['before_step']})")
+            before = {"": f"step {v['before_step']}", "home": "the return home"}.get(
+                v["slot"], f"step {v['before_step']}'s {v['slot']} stroke")
+            lines.append(f"    {v['name']:<10} X {x:9.3f} Y {y:9.3f} Z {z:9.3f}  Q[{q}]  (before {before})")
     if final is not None and not final.ok:
         lines.append("  the repaired cell, read back, fails verification (nothing written):")
         lines += [f"    {line(f)}" for f in final.findings]

@@ -94,6 +94,7 @@ class _Builder:
         self.start = self.prev
         self.notes: list[str] = []
         self.body: list = []
+        self.placed: set[str] = set()  # the vias put into the program
 
     def program_frames(self) -> tuple[tuple[str, np.ndarray], ...]:
         """(name, T_R_B) of the cell's frames, and of the robot base when a target is in it."""
@@ -135,12 +136,20 @@ class _Builder:
             if op.wait_di is not None:
                 self.body.append(ir.WaitDI(comp.name, op.wait_di, op.wait_di_value))
 
-    def vias(self, number: int) -> None:
-        """The joint moves through the ``via_<number>_<k>`` tool models, in k order, before step or
-        path ``number``: each stops there (fine), so the robot runs the joint-space segments the
-        vias' joints span (docs/repair.md §2)."""
-        for v in self.cell.vias_before(number):
-            self.move("joint", v.name, v.frame or self.default, v.T_U_T, "via", zone=ir.FINE)
+    def via_moves(self, vias) -> list:
+        """The joint moves through ``vias``, in their order: each stops there (fine), so the robot runs
+        the joint-space segments the vias' joints span (docs/repair.md §2)."""
+        return [ir.MoveJ(v.name, self.target(v.frame or self.default, v.T_U_T), self.speed, ir.FINE, label="via")
+                for v in vias]
+
+    def vias(self, number: int, slot: str = "") -> None:
+        """The joint moves through the vias of ``slot`` before step or path ``number`` (``via_<n>_<k>``
+        before its first move, ``via_<n>_approach_<k>`` / ``via_<n>_retract_<k>`` before its stroke)."""
+        vias = self.cell.vias_before(number, slot)
+        self.body.extend(self.via_moves(vias))
+        self.placed.update(v.name for v in vias)
+        if vias:
+            self.prev = np.asarray(vias[-1].T_U_T)
 
     def step(self, s) -> None:
         T = np.asarray(s.T_U_T)
@@ -152,8 +161,10 @@ class _Builder:
             # reach the approach pose as the step says (joint by default), then the approach
             # and retract strokes along tool -Z (linear by default)
             self.move(m.motion_for(s.number), s.name, frame, _offset_z(T, -m.approach_mm / 1000.0), "approach")
+            self.vias(s.number, "approach")
             self.move(m.approach_motion, s.name, frame, T, "target", zone=ir.FINE)
             self.emit_ops(s, ops)
+            self.vias(s.number, "retract")
             self.move(m.retract_motion, s.name, frame, _offset_z(T, -m.retract_mm / 1000.0), "retract")
         else:
             self.move(m.motion_for(s.number), s.name, frame, T, "target", zone=ir.FINE if ops else None)
@@ -225,6 +236,15 @@ class _Builder:
         self.body[first:] = path_zones(moves, entry, tol, self.frames_U)
 
 
+def _check_vias_placed(cell, placed: set[str]) -> None:
+    """A via of a stroke its step does not have (no grasp or release operation) is an error naming it."""
+    for v in cell.vias:
+        if v.name not in placed:
+            step = next((s.name for s in cell.steps if s.number == v.number), f"step {v.number}")
+            raise InputError(f"{v.instance_path}: {v.name} is a via before the {v.slot} stroke of {step}, which has "
+                             "none: only a step with a grasp or release operation has approach and retract strokes")
+
+
 def _targets(ins) -> list:
     return [ins.via, ins.target] if isinstance(ins, ir.MoveC) else [ins.target] if ins.target is not None else []
 
@@ -264,15 +284,18 @@ def build_program(cell: Cell, spec: RobotSpec | None = None, kin: Kinematics | N
     body = refine_risk_moves(b.body, cell, cfg, b.frames_U, b.start)
     b.body = body
     home = ir.MoveJ("home", None, b.speed, ir.FINE, joints=b.home, label="home")
+    back = b.via_moves(cell.vias_before(0, "home"))  # after the loop: the return home runs once
+    b.placed.update(v.name for v in cell.vias_before(0, "home"))
+    _check_vias_placed(cell, b.placed)
     if cfg.cycles > 1:
         body, zone_notes = apply_zones(body, b.start, b.start, zones, b.frames_U)
-        instructions = ir.numbered((home, ir.Loop(cfg.cycles, tuple(body)), home))
+        instructions = ir.numbered((home, ir.Loop(cfg.cycles, tuple(body)), *back, home))
         loop = instructions[1]
         assert isinstance(loop, ir.Loop)  # numbered() keeps the structure
         again = [i for i in ir.flatten(loop.body) if isinstance(i, ir.MOTIONS)]
         wraparound = again[0] if again else None  # cycle 2 goes back to it from the end of the body
     else:
-        seq, zone_notes = apply_zones((home, *body, home), b.start, b.start, zones, b.frames_U)
+        seq, zone_notes = apply_zones((home, *body, *back, home), b.start, b.start, zones, b.frames_U)
         instructions, wraparound = ir.numbered(tuple(seq)), None
     b.notes.extend(zone_notes)
     for c in cell.calibrated:  # the cell as built (docs/calibration.md): say so wherever the notes go

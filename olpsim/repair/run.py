@@ -23,13 +23,15 @@ import numpy as np
 
 from .. import spatial as sp
 from ..findings import Finding, Kind
+from ..scene.cell import via_order
+from ..scene.naming import via_name
 from .checker import JointChecker, Load
 from .planner import PlanResult, plan_path
 
 if TYPE_CHECKING:
     from ..robot.pin_model import Kinematics
     from ..robot.spec import RobotSpec
-    from ..scene.cell import Cell, Via
+    from ..scene.cell import Cell, CellPath, Step, Via
     from ..verify.report import Report
 
 #: Findings a via can fix: of any move, and of joint moves only (a Cartesian move's path is its targets').
@@ -45,11 +47,12 @@ DENSIFY = 4
 class ViaPoint:
     """One via written into the repaired cell."""
 
-    name: str  # via_<n>_<k>
-    number: int
+    name: str  # via_<n>_<k>, via_<n>_approach_<k>, via_<n>_retract_<k>, via_home_<k>
+    number: int  # the step (or path) it comes before (0 before the return home)
     index: int
     T_U_F: np.ndarray  # the flange pose, {U}, m
     joints: tuple[float, ...]  # the verified branch, rad
+    slot: str = ""  # olpsim.scene.naming.VIA_SLOTS: before the first move, a stroke, or the return home
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,13 +61,14 @@ class MoveRepair:
 
     motion: int  # the failing move's number (as olpsim plan lists it)
     name: str  # e.g. "step_2 (MoveL #3)"
-    number: int  # the step or path it goes to (0: none)
+    number: int  # the step or path it goes to (0: none, or the return home)
     findings: tuple[Finding, ...]
     vias: tuple[ViaPoint, ...] = ()
     plan: PlanResult | None = None
     clearance_before_mm: float | None = None  # the smallest clearance of the failing move
     clearance_after_mm: float | None = None  # of the moves that replace it (the vias' and the last leg)
     note: str = ""  # why it was not repaired ("" when it was)
+    slot: str = ""  # where its vias stand (ViaPoint.slot)
 
     @property
     def repaired(self) -> bool:
@@ -156,7 +160,6 @@ def repair(cell: Cell, spec: RobotSpec | None = None, *, time_limit: float = 10.
     from .. import pipeline
     from ..robot import robot_for
     from ..robot.pin_model import Kinematics
-    from ..scene.cell import Via
 
     spec = robot_for(cell.config) if spec is None else spec
     kin = Kinematics(spec) if kin is None else kin
@@ -167,7 +170,6 @@ def repair(cell: Cell, spec: RobotSpec | None = None, *, time_limit: float = 10.
     solved = before.solved
     assert solved is not None  # check() always solves
     motions = list(solved.motions)
-    index = {m.number: k for k, m in enumerate(motions)}
     numbers = {s.name: s.number for s in cell.steps} | {p.name: p.number for p in cell.paths}
     failing: dict[int, list[Finding]] = {}
     for f in before.findings:
@@ -176,108 +178,51 @@ def repair(cell: Cell, spec: RobotSpec | None = None, *, time_limit: float = 10.
     new_vias: list[Via] = []
 
     for m_no in sorted(failing):
-        found = tuple(failing[m_no])
-        k = index.get(m_no)
-        sm = motions[k] if k is not None else None
-        name = sm.name if sm is not None else f"#{m_no}"
-        base = MoveRepair(m_no, name, 0, found, clearance_before_mm=_before_clearance(before, m_no, found))
-        if sm is None or k is None or k == 0:
-            moves.append(replace(base, note="no move before it to start from"))
-            continue
-        ins = sm.instruction
-        if any(f.wraparound for f in found):
-            moves.append(replace(base, note="it is the loop's move back to its first motion (cycle 2 onwards); "
-                                            "vias are planned from the move before a step in cycle 1 only"))
-            continue
-        kinds = {f.kind for f in found}
-        is_joint = type(ins).__name__ == "MoveJ"
-        bad = sorted(str(x) for x in kinds if not (x in ANY_MOVE or (is_joint and x in JOINT_MOVE)))
-        if Kind.UNREACHABLE in kinds:
-            moves.append(replace(base, note=f"{ins.source} is out of the robot's reach: the targets never move, "
-                                            "so no via can help"))
-            continue
-        if bad:
-            moves.append(replace(base, note=f"repair plans around collisions and clearance in any move, and limits "
-                                            f"or singularities in joint moves only: {', '.join(bad)} in a "
-                                            f"{type(ins).__name__} is left to the designer (docs/repair.md §6)"))
-            continue
-        n = numbers.get(ins.source, 0)
-        first = next((mm for mm in motions if mm.instruction.source == ins.source), None)
-        if not n or first is None or first.number != m_no:
-            what = "a via drawn in the CAD" if ins.source.lower().startswith("via_") else \
-                "the return home" if ins.source == "home" else f"a later move of {ins.source}"
-            moves.append(replace(base, note=f"it is {what}; vias are added only before a step's or a path's "
-                                            "first move"))
-            continue
-        base = replace(base, number=n)
-        q0, q1 = motions[k - 1].joints, sm.joints
-        if q0 is None or q1 is None:
-            moves.append(replace(base, note="its start or end has no joint solution"))
-            continue
-        checker = JointChecker(cell, spec, kin, load_at(cell, spec, kin, before, m_no))
-        if not checker.state_ok(q1):
-            moves.append(replace(base, note=f"the robot at {ins.source} itself is too close to the cell or past a "
-                                            "limit: no via can help, the targets never move"))
-            continue
-        if not checker.state_ok(q0):
-            moves.append(replace(base, note="the robot where the move starts is too close to the cell or past a "
-                                            "limit: no via before this move can help"))
-            continue
-        lead: list[np.ndarray] = []
-        zone = max([_num(f.cause.get("zone_mm")) for f in found if f.cause is not None] or [0.0])
-        if zone > 0:  # a blended corner into this move: leave the corner along the tool's -Z first
-            lift = _lift(kin, q0, zone / 1000.0)
-            if lift is None or not checker.segment_ok(q0, lift):
-                moves.append(replace(base, note=f"the blended corner before it (zone {zone:.1f} mm) cannot be left "
-                                                "along the tool axis; a via cannot change a zone"))
-                continue
-            lead, q0 = [lift], lift
-        result = plan_path(checker, q0, q1, time_limit=time_limit, seed=seed)
-        if result.path is None:
-            moves.append(replace(base, plan=result,
-                                 note=f"no collision-free joint path within {time_limit:g} s (OMPL RRT-Connect, "
-                                      f"seed {seed}, status {result.status}); a longer --time-limit may find one"))
-            continue
-        path = [np.asarray(q) for q in result.path]
-
-        def last_leg(q, q1=q1, checker=checker):
-            return checker.segment_ok(q, q1)
-
-        chosen = lead + fewest(checker, path, last_leg)
-        start_k = 1 + max([v.index for v in cell.vias_before(n)] or [0])
-        pts = []
-        for j, q in enumerate(chosen):
-            T_U_F = checker.flange(q)
-            nm = f"via_{n}_{start_k + j}"
-            pts.append(ViaPoint(nm, n, start_k + j, T_U_F,
-                                tuple(float(x) for x in q)))
-            new_vias.append(Via(nm, n, start_k + j, f"{cell.name}/{nm}", T_U_F,
-                                T_U_F @ np.asarray(cell.config.tool.T_F_T), True, ""))
-        moves.append(replace(base, vias=tuple(pts), plan=result))
+        m = _repair_move(cell, spec, kin, before, motions, m_no, tuple(failing[m_no]), numbers, time_limit, seed)
+        moves.append(m)
+        new_vias += [cell_via(cell, v) for v in m.vias]
     if any(not m.repaired for m in moves):
         return RepairResult(False, before, None, tuple(moves), seed, time_limit)
-    # verify the repaired program; a move whose last leg still fails gets a via half-way along it
+    # verify the repaired program: a move whose last leg still fails gets a via half-way along it; a
+    # move that fails only now (a collision interval that ran on from a repaired move into a later one
+    # is reported at its start only) is planned as the first ones were
     after, repaired = None, cell
-    for _ in range(REFINE_ROUNDS + 1):
-        repaired = replace(cell, vias=tuple(sorted(cell.vias + tuple(new_vias), key=lambda v: (v.number, v.index))))
+    for _ in range(REFINE_ROUNDS + 2):
+        repaired = replace(cell, vias=tuple(sorted(cell.vias + tuple(new_vias), key=via_order)))
         after = pipeline.check(repaired, spec, replay=False, kin=kin)
-        if after.ok:
+        if after.ok or after.solved is None:
             break
+        now = list(after.solved.motions)
+        at = {x.number: k for k, x in enumerate(now)}
+        failing = {}
+        for f in after.findings:
+            failing.setdefault(_target_motion(f), []).append(f)
         grew = False
-        sources = {f.source for f in after.findings}
-        for i, m in enumerate(moves):
-            step_name = motions[index[m.motion]].instruction.source
-            if step_name not in sources or not m.vias or m.plan is None or m.plan.path is None:
+        for m_no in sorted(failing):
+            k = at.get(m_no, 0)
+            where = via_slot(now, k, numbers) if k else "no move before it"
+            if isinstance(where, str):
                 continue
-            q_last, q_goal = np.asarray(m.vias[-1].joints), motions[index[m.motion]].joints
-            assert q_goal is not None
-            q = (q_last + np.asarray(q_goal)) / 2
-            T_U_F = kin_flange(cell, kin, q)
+            i = next((i for i, m in enumerate(moves) if (m.slot, m.number) == where), None)
+            if i is None:
+                m = _repair_move(repaired, spec, kin, after, now, m_no, tuple(failing[m_no]), numbers, time_limit,
+                                 seed)
+                moves.append(m)
+                if not m.repaired:
+                    return RepairResult(False, before, after, tuple(moves), seed, time_limit)
+                new_vias += [cell_via(cell, v) for v in m.vias]
+                grew = True
+                continue
+            m = moves[i]
+            q_goal = now[k].joints
+            if not m.vias or q_goal is None:
+                continue
+            q = (np.asarray(m.vias[-1].joints) + np.asarray(q_goal)) / 2
             v = m.vias[-1]
-            nv = ViaPoint(f"via_{v.number}_{v.index + 1}", v.number, v.index + 1, T_U_F, tuple(float(x) for x in q))
+            nv = ViaPoint(via_name(v.slot, v.number, v.index + 1), v.number, v.index + 1, kin_flange(cell, kin, q),
+                          tuple(float(x) for x in q), v.slot)
             moves[i] = replace(m, vias=m.vias + (nv,))
-            new_vias.append(Via(nv.name, nv.number, nv.index, f"{cell.name}/{nv.name}", T_U_F,
-                                T_U_F @ np.asarray(cell.config.tool.T_F_T), True, ""))
+            new_vias.append(cell_via(cell, nv))
             grew = True
         if not grew:
             break
@@ -288,6 +233,106 @@ def repair(cell: Cell, spec: RobotSpec | None = None, *, time_limit: float = 10.
                          "; ".join(sorted({f.source for f in after.findings}))) for m in moves]
         return RepairResult(False, before, after, tuple(moves), seed, time_limit)
     return RepairResult(True, before, after, tuple(moves), seed, time_limit, repaired)
+
+
+def _repair_move(cell: Cell, spec: RobotSpec, kin: Kinematics, report: Report, motions: list, m_no: int,
+                 found: tuple[Finding, ...], numbers: dict[str, int], time_limit: float, seed: int) -> MoveRepair:
+    """The vias before move ``m_no`` of ``report`` (its findings ``found``), or why there are none."""
+    index = {m.number: k for k, m in enumerate(motions)}
+    k = index.get(m_no)
+    sm = motions[k] if k is not None else None
+    name = sm.name if sm is not None else f"#{m_no}"
+    base = MoveRepair(m_no, name, 0, found, clearance_before_mm=_before_clearance(report, m_no, found))
+    if sm is None or k is None or k == 0:
+        return replace(base, note="no move before it to start from")
+    ins = sm.instruction
+    if any(f.wraparound for f in found):
+        return replace(base, note="it is the loop's move back to its first motion (cycle 2 onwards); "
+                                  "vias are planned from the move before a step in cycle 1 only")
+    kinds = {f.kind for f in found}
+    is_joint = type(ins).__name__ == "MoveJ"
+    bad = sorted(str(x) for x in kinds if not (x in ANY_MOVE or (is_joint and x in JOINT_MOVE)))
+    if Kind.UNREACHABLE in kinds:
+        return replace(base, note=f"{ins.source} is out of the robot's reach: the targets never move, "
+                                  "so no via can help")
+    if bad:
+        return replace(base, note=f"repair plans around collisions and clearance in any move, and limits "
+                                  f"or singularities in joint moves only: {', '.join(bad)} in a "
+                                  f"{type(ins).__name__} is left to the designer (docs/repair.md §6)")
+    where = via_slot(motions, k, numbers)
+    if isinstance(where, str):
+        return replace(base, note=where)
+    slot, n = where
+    base = replace(base, number=n, slot=slot)
+    q0, q1 = motions[k - 1].joints, sm.joints
+    if q0 is None or q1 is None:
+        return replace(base, note="its start or end has no joint solution")
+    checker = JointChecker(cell, spec, kin, load_at(cell, spec, kin, report, m_no))
+    if not checker.state_ok(q1):
+        return replace(base, note=f"the robot at {ins.source} itself is too close to the cell or past a "
+                                  "limit: no via can help, the targets never move")
+    if not checker.state_ok(q0):
+        return replace(base, note="the robot where the move starts is too close to the cell or past a "
+                                  "limit: no via before this move can help")
+    lead: list[np.ndarray] = []
+    zone = max([_num(f.cause.get("zone_mm")) for f in found if f.cause is not None] or [0.0])
+    if zone > 0:  # a blended corner into this move: leave the corner along the tool's -Z first
+        lift = _lift(kin, q0, zone / 1000.0)
+        if lift is None or not checker.segment_ok(q0, lift):
+            return replace(base, note=f"the blended corner before it (zone {zone:.1f} mm) cannot be left "
+                                      "along the tool axis; a via cannot change a zone")
+        lead, q0 = [lift], lift
+    result = plan_path(checker, q0, q1, time_limit=time_limit, seed=seed)
+    if result.path is None:
+        return replace(base, plan=result,
+                       note=f"no collision-free joint path within {time_limit:g} s (OMPL RRT-Connect, "
+                            f"seed {seed}, status {result.status}); a longer --time-limit may find one")
+    path = [np.asarray(q) for q in result.path]
+    chosen = lead + fewest(checker, path, lambda q: checker.segment_ok(q, q1))
+    start_k = 1 + max([v.index for v in cell.vias_before(n, slot)] or [0])
+    pts = tuple(ViaPoint(via_name(slot, n, start_k + j), n, start_k + j, checker.flange(q),
+                         tuple(float(x) for x in q), slot) for j, q in enumerate(chosen))
+    return replace(base, vias=pts, plan=result)
+
+
+def via_slot(motions: list, k: int, numbers: dict[str, int]) -> tuple[str, int] | str:
+    """Where vias before move ``k`` stand, (slot, step number) (docs/repair.md §2), or why no via
+    can stand before it: the first move of a step or path (slot ""), a grasp step's approach or
+    retract stroke (the move into the target after the approach pose, the move out of it), the
+    return home (the program's last move)."""
+    ins = motions[k].instruction
+    src, label = ins.source, getattr(ins, "label", "")
+    if src == "home":
+        return ("home", 0) if k == len(motions) - 1 else "it is the move out from home: there is no move before it"
+    if src.lower().startswith("via_"):
+        return "it is a move into a via drawn in the CAD; a via before it is a via of the move it leads to"
+    n = numbers.get(src, 0)
+    if not n and src not in numbers:
+        return f"it is no move of a step or path ({src})"
+    first = next(i for i, mm in enumerate(motions) if mm.instruction.source == src)
+    if first == k:
+        return "", n
+    prev = motions[k - 1].instruction
+    before = getattr(prev, "label", "") if prev.source == src else ""
+    if label == "target" and (before == "approach" or prev.source.lower().startswith("via_")):
+        return "approach", n
+    if label == "retract":
+        return "retract", n
+    return (f"it is a later move of {src} ({label or type(ins).__name__}): vias stand before a step's or path's "
+            "first move, a step's approach or retract stroke, or the return home (docs/repair.md §2)")
+
+
+def cell_via(cell: Cell, v: ViaPoint) -> Via:
+    """``v`` as the scene reads it back: beside its step (in the fixture that holds it, docs/repair.md §5);
+    a via before the return home at the assembly's top."""
+    from ..scene.cell import Via
+
+    comps: list[Step | CellPath] = [*cell.steps, *cell.paths]
+    comp = next((c for c in comps if c.number == v.number), None) if v.slot != "home" else None
+    top = next((c.instance_path.split("/")[0] for c in comps), cell.name)  # the assembly's root
+    root = comp.instance_path.rsplit("/", 1)[0] if comp is not None and "/" in comp.instance_path else top
+    return Via(v.name, v.number, v.index, f"{root}/{v.name}", v.T_U_F, v.T_U_F @ np.asarray(cell.config.tool.T_F_T),
+               True, comp.frame if comp is not None else "", v.slot)
 
 
 def _as_verified(after: Report, vias: tuple[ViaPoint, ...]) -> tuple[ViaPoint, ...]:

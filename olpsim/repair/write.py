@@ -39,20 +39,37 @@ def _write_step(src: str, dst: str, vias: list, tool_path: str, T_U_F_tool: np.n
     return str(write_with_vias(src, dst, vias, tool_path, T_U_F_tool, stamp))
 
 
-def _as_drawn(cell: Cell, step):
-    """``step`` as the STEP file draws it. The vias copy its tool model, placed by its pose in its own
-    flange frame: the drawn flange pose against the drawn placement. A cell.toml [calibration] moves
-    the steps a measured frame holds (:mod:`olpsim.scene.calibrated`), not the file's placements, so
-    the moved pose would put every via off by the calibration's correction."""
+def _as_drawn(cell: Cell) -> Cell:
+    """``cell`` as the STEP file draws it. A cell.toml [calibration] moves what a measured frame holds
+    (:mod:`olpsim.scene.calibrated`), not the file's placements: the vias copy the first tool model,
+    placed by its pose in its own flange frame (the drawn flange pose against the drawn placement),
+    and a via in a measured frame is written at its drawn pose there, which the calibration moves
+    to the planned one again when the cell is read."""
     if not cell.calibrated:
-        return step
+        return cell
     from dataclasses import replace
 
     from ..scene import read_cell
 
     cfg = cell.config
-    drawn = read_cell(cell.source, replace(cfg, calibration=replace(cfg.calibration, measured=())))
-    return next(s for s in drawn.steps if s.instance_path == step.instance_path)
+    return read_cell(cell.source, replace(cfg, calibration=replace(cfg.calibration, measured=())))
+
+
+def placements(result: RepairResult, cell: Cell) -> list[tuple[str, str, np.ndarray]]:
+    """(name, parent instance path, T_U_F as drawn) of every via: beside its step, in the fixture that
+    holds it (docs/repair.md §5)."""
+    from .run import cell_via
+
+    drawn, out = _as_drawn(cell), []
+    for v in result.vias:
+        via = cell_via(cell, v)
+        T = np.asarray(v.T_U_F, dtype=float)
+        if via.frame:  # undo the frame's calibration, D = T_U_B(built) @ inv(T_U_B(drawn))
+            built = next(f for f in cell.frames if f.name == via.frame)
+            as_drawn = next(f for f in drawn.frames if f.name == via.frame)
+            T = np.asarray(as_drawn.T_U_B) @ np.linalg.inv(np.asarray(built.T_U_B)) @ T
+        out.append((via.name, via.instance_path.rsplit("/", 1)[0], T))
+    return out
 
 
 def write_repaired(result: RepairResult, cell: Cell, spec: RobotSpec, out: str | Path, *,
@@ -73,8 +90,8 @@ def write_repaired(result: RepairResult, cell: Cell, spec: RobotSpec, out: str |
             raise InputError(f"{out / name}: exists; pass --overwrite to replace the repaired cell in {out}")
     if not cell.steps:
         raise InputError(f"{cell.source}: the cell has no step_* tool model to copy as the vias' tool model")
-    first = _as_drawn(cell, cell.steps[0])
-    vias = [(v.name, np.asarray(v.T_U_F)) for v in result.vias]
+    first = next(s for s in _as_drawn(cell).steps if s.instance_path == cell.steps[0].instance_path)
+    vias = placements(result, cell)
     stage = out.absolute().parent / f".{out.name}.repair"
     shutil.rmtree(stage, ignore_errors=True)
     stage.mkdir(parents=True)

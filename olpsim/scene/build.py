@@ -7,7 +7,7 @@ import numpy as np
 from .. import spatial as sp
 from ..errors import InputError
 from .calibrated import calibrated
-from .cell import Body, Cell, CellPath, Frame, Orient, RobotBase, Step, Via
+from .cell import Body, Cell, CellPath, Frame, Orient, RobotBase, Step, Via, via_order
 from .config import CellConfig
 from .geometry import JOIN_TOL, Mesh, chain, project, ro
 from .naming import Role, display_name, near_miss, role_of
@@ -246,7 +246,7 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
         by_kind[role.kind].append((role, node))
         held[id(node)] = holder
     _unique([(r.number, n, r.name) for r, n in by_kind["step"] + by_kind["path"]], "steps or paths with one number")
-    _unique([((r.number, r.index), n, r.name) for r, n in by_kind["via"]], "vias with one step and place")
+    _unique([((r.slot, r.number, r.index), n, r.name) for r, n in by_kind["via"]], "vias with one step and place")
     for kind in ("orient", "frame", "risk", "part", "robot_base"):
         _unique([(r.key, n, r.name) for r, n in by_kind[kind]], f"{kind} components with one name")
     steps = []
@@ -303,12 +303,20 @@ def _vias(found, held: dict, cfg: CellConfig, steps, paths) -> tuple[Via, ...]:
     numbers = {s.number for s in steps} | {p.number for p in paths}
     out = []
     for role, node in found:
-        assert role.number is not None and role.index is not None  # role_of gives a via both
-        if role.number not in numbers:
+        assert role.index is not None  # role_of gives a via its k, and a number unless it is before home
+        step_names = {s.number: s.name for s in steps}
+        if role.slot == "home":
+            number = 0
+        elif role.number not in numbers:
             have = ", ".join(str(k) for k in sorted(numbers)) or "none"
             raise InputError(f"{node.path}: {role.name} is a via before step {role.number}, but the cell has no "
                              f"step_{role.number} or path_{role.number} (its numbers: {have})")
+        elif role.slot and role.number not in step_names:
+            raise InputError(f"{node.path}: {role.name} is a via before the {role.slot} stroke of step {role.number}, "
+                             f"but {role.number} is a path: only a step has approach and retract strokes")
+        else:
+            number = role.number
         T_U_F, has_wp = _flange_pose(role, node)
-        out.append(Via(role.name, role.number, role.index, node.path, T_U_F, ro(T_U_F @ cfg.tool.T_F_T), has_wp,
-                       held[id(node)]))
-    return tuple(sorted(out, key=lambda v: (v.number, v.index)))
+        out.append(Via(role.name, number, role.index, node.path, T_U_F, ro(T_U_F @ cfg.tool.T_F_T), has_wp,
+                       held[id(node)], role.slot))
+    return tuple(sorted(out, key=via_order))

@@ -57,6 +57,17 @@ class Via:
     T_U_T: np.ndarray
     has_work_point: bool
     frame: str = ""  # the frame_* (fixture) that holds it; "" when none does
+    #: where it stands (olpsim.scene.naming.VIA_SLOTS): "" before step (or path) ``number``'s first
+    #: move, "approach" / "retract" before that step's stroke, "home" before the return home
+    #: (``number`` 0)
+    slot: str = ""
+
+
+def via_order(v: Via) -> tuple:
+    """The order of :attr:`Cell.vias`: by step (the return home's last), slot, k."""
+    from .naming import VIA_SLOTS
+
+    return (v.slot == "home", v.number, VIA_SLOTS.index(v.slot), v.index)
 
 
 @dataclass(frozen=True, eq=False)
@@ -174,11 +185,12 @@ class Cell:
     notes: tuple[str, ...] = ()
     # the measured poses applied (cell.toml [calibration]); everything above is the cell as built
     calibrated: tuple[Calibrated, ...] = ()
-    vias: tuple[Via, ...] = ()  # sorted by (number, index)
+    vias: tuple[Via, ...] = ()  # sorted by via_order
 
-    def vias_before(self, number: int) -> tuple[Via, ...]:
-        """The vias a joint move passes through before step (or path) ``number``, in order."""
-        return tuple(v for v in self.vias if v.number == number)
+    def vias_before(self, number: int, slot: str = "") -> tuple[Via, ...]:
+        """The vias a joint move passes through before step (or path) ``number`` (``slot`` "": its first
+        move; "approach", "retract": its stroke; "home": the return home, any ``number``), in order."""
+        return tuple(v for v in self.vias if v.slot == slot and (slot == "home" or v.number == number))
 
     @property
     def name(self) -> str:

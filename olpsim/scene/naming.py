@@ -24,8 +24,22 @@ _GENERIC = {"solid", "compound", "shell", "compsolid", "wire", "edge", "vertex",
 _TRANSLATOR = re.compile(r"^open cascade step translator", re.I)
 # [0-9], not \d: \d is any Unicode digit ("step_\u0661" would be step 1); used with fullmatch
 _NUMBERED = re.compile(r"((step|path)_([0-9]+)([A-Za-z]*))(?:_[0-9]+)?", re.I)
-#: ``via_<n>_<k>``: the k-th via before step (or path) n; a trailing ``_<j>`` is an instance counter
-_VIA = re.compile(r"(via_([0-9]+)_([0-9]+))(?:_[0-9]+)?", re.I)
+#: ``via_<n>_<k>``: the k-th via before step (or path) n; ``via_<n>_approach_<k>`` and
+#: ``via_<n>_retract_<k>``: before step n's approach or retract stroke; a trailing ``_<j>`` is an
+#: instance counter
+_VIA = re.compile(r"(via_([0-9]+)(?:_(approach|retract))?_([0-9]+))(?:_[0-9]+)?", re.I)
+#: ``via_home_<k>``: the k-th via before the return home
+_VIA_HOME = re.compile(r"(via_home_([0-9]+))(?:_[0-9]+)?", re.I)
+#: The slots a via can stand in (README.md, "CAD naming rules"): before a step's or path's first move
+#: (""), before a step's approach or retract stroke, before the program's return home.
+VIA_SLOTS = ("", "approach", "retract", "home")
+
+
+def via_name(slot: str, number: int, index: int) -> str:
+    """The name of the ``index``-th via of ``slot`` before step (or path) ``number`` (home: no number)."""
+    if slot == "home":
+        return f"via_home_{index}"
+    return f"via_{number}_{slot}_{index}" if slot else f"via_{number}_{index}"
 #: The characters a suffixed name may hold after its prefix (``frame_left-2.b``).
 _SUFFIX_CHARS = "ASCII letters, digits, _, -, . and spaces"
 _SUFFIXED = re.compile(r"(orient|frame|risk|part)_([A-Za-z0-9_\-. ]+)", re.I)
@@ -62,6 +76,7 @@ class Role:
     ops: str = ""
     key: str = ""  # the case-folded name, for duplicate checks
     index: int | None = None  # a via's k (``via_<n>_<k>``)
+    slot: str = ""  # a via's slot (:data:`VIA_SLOTS`)
 
 
 def role_of(name: str, where: str) -> Role:
@@ -76,16 +91,20 @@ def role_of(name: str, where: str) -> Role:
     m = _VIA.fullmatch(name)
     if m:
         base = m.group(1)
-        return Role("via", base, int(m.group(2)), "", base.lower(), int(m.group(3)))
+        return Role("via", base, int(m.group(2)), "", base.lower(), int(m.group(4)), (m.group(3) or "").lower())
+    m = _VIA_HOME.fullmatch(name)
+    if m:
+        base = m.group(1)
+        return Role("via", base, None, "", base.lower(), int(m.group(2)), "home")
     for prefix in ("step_", "path_"):
         if low.startswith(prefix):
             raise InputError(
                 f"{where}: {name!r} is not a valid {prefix[:-1]} name: expected {prefix}<number>[<operation "
                 f"letters>], e.g. {prefix}3 or {prefix}2A"
             )
-    if re.match(r"via_[0-9]", low):  # a numbered via written wrong; "via_duct" stays an obstacle's name
+    if re.match(r"via_([0-9]|home_|home[0-9])", low):  # a numbered via written wrong; "via_duct" stays an obstacle's
         raise InputError(f"{where}: {name!r} is not a valid via name: expected via_<step number>_<k> (the k-th via "
-                         "before that step), e.g. via_2_1")
+                         "before that step), via_<n>_approach_<k>, via_<n>_retract_<k> or via_home_<k>, e.g. via_2_1")
     m = _SUFFIXED.fullmatch(name)
     if m:
         return Role(m.group(1).lower(), name, key=low)

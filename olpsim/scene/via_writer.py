@@ -1,11 +1,13 @@
 """Write a cell's STEP assembly again with via tool models added (``olpsim repair``, docs/repair.md).
 
 The original file is read into an XCAF document (names, colours and layers kept) and written
-back with one new component per via at the assembly's top level, named ``via_<n>_<k>`` (the
-naming rule of README.md, "CAD naming rules"). Each via is an instance of the cell's first tool
-model's own prototype (what the scene reads as the tool model: its solids and its work point),
-placed so that its work point and orientation are the via's flange pose: a designer copies the
-component into the original CAD as it is. Nothing else in the assembly changes.
+back with one new component per via, named ``via_<n>_<k>`` (the naming rule of README.md, "CAD
+naming rules"), beside its step: in the sub-assembly that holds the step (a ``frame_*`` fixture, say),
+placed relative to it, so that it moves with the fixture in the CAD package; a via before the
+return home at the assembly's top. Each via is an instance of the cell's first tool model's own
+prototype (what the scene reads as the tool model: its solids and its work point), placed so that
+its work point and orientation are the via's flange pose: a designer copies the component into the
+original CAD as it is. Nothing else in the assembly changes.
 
 The STEP header's time stamp is the ``time_stamp`` given (the caller's ``SOURCE_DATE_EPOCH``),
 so that the same cell gives the same bytes (docs/repair.md §4).
@@ -55,10 +57,27 @@ def _find(tool, roots, path: str):
     raise InputError(f"cannot find the tool model {path} again in the STEP file")
 
 
-def write_with_vias(src: str | Path, dst: str | Path, vias: list[tuple[str, np.ndarray]], tool_path: str,
+def _assembly(tool, roots, path: str):
+    """The prototype (assembly) label of the component at instance path ``path`` and its global
+    placement; ``path`` a root's name: that root, unplaced."""
+    from OCP.TDF import TDF_Label
+
+    label, loc = _find(tool, roots, path)
+    if "/" in path:
+        proto = TDF_Label()
+        o.XCAFDoc_ShapeTool.GetReferredShape_s(label, proto)
+        label = proto
+    if not o.XCAFDoc_ShapeTool.IsAssembly_s(label):
+        raise InputError(f"{path}: is no assembly; a via cannot be added beside its step there")
+    return label, loc
+
+
+def write_with_vias(src: str | Path, dst: str | Path, vias: list[tuple[str, str, np.ndarray]], tool_path: str,
                     T_U_F_tool: np.ndarray, time_stamp: str) -> Path:
     """``dst``: the assembly of ``src`` plus one instance of the tool model at ``tool_path`` (whose
-    flange pose is ``T_U_F_tool``) per ``(name, T_U_F)`` of ``vias``; poses in metres."""
+    flange pose is ``T_U_F_tool``) per ``(name, parent, T_U_F)`` of ``vias``, placed in the
+    assembly at instance path ``parent`` (the one that holds its step: it moves with it) at the
+    global flange pose ``T_U_F``; poses in metres, as drawn."""
     from OCP.TDF import TDF_Label
 
     o.quiet()
@@ -82,9 +101,11 @@ def write_with_vias(src: str | Path, dst: str | Path, vias: list[tuple[str, np.n
     T_U_N = trsf_matrix(loc.Transformation())  # the tool model's placement, mm
     mm = np.diag([1000.0, 1000.0, 1000.0, 1.0])
     T_F_N = np.linalg.inv(mm @ np.asarray(T_U_F_tool) @ np.linalg.inv(mm)) @ T_U_N
-    for name, T_U_F in vias:
-        T = mm @ np.asarray(T_U_F, dtype=float) @ np.linalg.inv(mm) @ T_F_N
-        label = tool.AddComponent(root, proto, o.TopLoc_Location(trsf(T)))
+    for name, parent, T_U_F in vias:
+        into, at = _assembly(tool, roots, parent)
+        T_U_P = trsf_matrix(at.Transformation())  # the parent's placement, mm
+        T = np.linalg.inv(T_U_P) @ mm @ np.asarray(T_U_F, dtype=float) @ np.linalg.inv(mm) @ T_F_N
+        label = tool.AddComponent(into, proto, o.TopLoc_Location(trsf(T)))
         o.TDataStd_Name.Set_s(label, o.TCollection_ExtendedString(name))
     tool.UpdateAssemblies()
     w = o.STEPCAFControl_Writer()

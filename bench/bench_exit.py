@@ -13,7 +13,7 @@ Each row is a fresh process timed from start to exit, as a user runs it, ``--pai
 The two run pair by pair, alternately first, and the ratio is taken within each pair (the machine is
 shared: a pair sees the same load). Beside them the floor: ``python -c 'import OCP.STEPControl'``,
 the CAD kernel's import alone, with the ordinary exit and with ``os._exit`` (what the kernel's
-teardown alone costs). Medians over the pairs.
+teardown alone costs). Wall and CPU seconds, medians over the pairs.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -38,16 +39,19 @@ FLOOR_BEFORE = "import OCP.STEPControl"
 FLOOR_AFTER = "import os, OCP.STEPControl; os._exit(0)"
 
 
-def once(argv: list[str], env: dict) -> float:
+def once(argv: list[str], env: dict) -> tuple[float, float]:
+    """(wall s, CPU s) of one run: CPU is user + system of the process and the children it reaped."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     p = subprocess.run(argv, capture_output=True, env=env, cwd=RUN_DIR, timeout=600, check=False)
     took = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode != 0:
         raise SystemExit(f"{argv}: exit {p.returncode}\n{p.stderr.decode(errors='replace')}")
-    return took
+    return took, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
-def pairs(before: list[str], after: list[str], n: int, env: dict) -> tuple[list[float], list[float]]:
+def pairs(before: list[str], after: list[str], n: int, env: dict) -> tuple[list, list]:
     b, a = [], []
     for i in range(n):
         if i % 2:
@@ -59,11 +63,14 @@ def pairs(before: list[str], after: list[str], n: int, env: dict) -> tuple[list[
     return b, a
 
 
-def row(what: str, b: list[float], a: list[float]) -> str:
-    ratios = [x / y for x, y in zip(b, a, strict=True)]
-    return (f"| {what} | {statistics.median(b):.2f} | {statistics.median(a):.2f} | "
-            f"{statistics.median(b) - statistics.median(a):.2f} | **{statistics.median(ratios):.2f}×** | "
-            f"{min(ratios):.2f}-{max(ratios):.2f}× |")
+def row(what: str, b: list, a: list) -> str:
+    cells = [what]
+    for j in (0, 1):  # wall, CPU
+        x, y = [v[j] for v in b], [v[j] for v in a]
+        ratios = [p / q for p, q in zip(x, y, strict=True)]
+        cells += [f"{statistics.median(x):.2f}", f"{statistics.median(y):.2f}",
+                  f"**{statistics.median(ratios):.2f}×** ({min(ratios):.2f}-{max(ratios):.2f})"]
+    return "| " + " | ".join(cells) + " |"
 
 
 def main(argv=None) -> int:
@@ -87,9 +94,13 @@ def main(argv=None) -> int:
              f"--pairs {args.pairs}`: {args.pairs} pairs per row, each pair *before* (the command's run, then the "
              "interpreter's ordinary exit and teardown) and *after* (the same run ending as `olpsim` now ends: its "
              "clean-up, then `os._exit`, olpsim/cli/_exit.py), alternately first; the ratio is taken within each "
-             "pair. Wall seconds from process start to exit, medians.", "",
-             "| run | before s | after s | saved s | before / after (median of pairs) | range |",
-             "|---|---|---|---|---|---|"]
+             "pair. Wall seconds from process start to exit, and CPU seconds (user + system of the process and "
+             "of the children it reaped: less moved by the other jobs on a shared machine); medians, and the "
+             "median of the pairs' ratios with their range.", "",
+             f"Load average at the start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores.", "",
+             "| run | wall before s | wall after s | wall before / after | CPU before s | CPU after s | "
+             "CPU before / after |",
+             "|---|---|---|---|---|---|---|"]
     try:
         for what, cmd in commands:
             b, a = pairs([PY, "-c", BEFORE, *cmd], [PY, "-c", AFTER, *cmd], args.pairs, env)
@@ -99,8 +110,9 @@ def main(argv=None) -> int:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     lines += ["", "The floor is the CAD kernel's import alone; its *before - after* is what unloading OpenCASCADE's "
-              "bindings costs at the interpreter's exit. The command's own *before - after* is that and the "
-              "other libraries' teardown (MuJoCo, Pinocchio, coal, trimesh, scipy).", "",
+              "bindings costs at the interpreter's exit. A command's own *before - after* is the teardown of what "
+              "its process imported: `emit` reads the STEP file in a forked child (which already ends with "
+              "`os._exit`), so its parent unloads MuJoCo, Pinocchio, coal, trimesh and scipy, not OpenCASCADE.", "",
               f"Total {time.perf_counter() - t_all:.0f} s.", ""]
     text = "\n".join(lines)
     print(text)

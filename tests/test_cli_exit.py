@@ -138,3 +138,17 @@ def test_the_exit_status_is_kept(tmp_path, cell, status):
         assert written == ["report.json"] and not json.loads((tmp_path / "out" / "report.json").read_text())["ok"]
     else:
         assert written == [] and err.startswith("olpsim: error: ") and len(err.strip().splitlines()) == 1
+
+
+def test_regress_ends_with_its_pool_and_resource_tracker(tmp_path):
+    """A spawned worker pool starts multiprocessing's resource tracker, a child of the command: it is
+    stopped and waited for (it removes what it tracks), not left to notice that the command is gone."""
+    import shutil
+
+    cells = tmp_path / "cells"
+    shutil.copytree(UNREACHABLE, cells / "unreachable")
+    rc, out, err = _command(tmp_path / "run", "regress", str(cells), "-j", "1", "--no-replay", "--quiet")
+    assert rc == 0, err
+    _ended_by_olpsim(tmp_path / "run", out)
+    assert "regress: all 1 cell(s) meet their expectation" in out
+    assert "leaked" not in err, err  # the tracker's warning of semaphores nobody removed

@@ -12,7 +12,8 @@ finalisation does that a command needs, in the interpreter's own order, and then
    and the ``concurrent.futures`` pools, whose workers join there);
 3. the ``atexit`` handlers run: multiprocessing's (it ends and joins its children), the
    ``weakref.finalize`` clean-ups (temporary folders), logging's;
-4. any child process still running is killed and every child reaped: what the command started has
+4. multiprocessing's resource tracker is stopped (it still removes what it tracks), then any child
+   process still running is killed and every child reaped: what the command started has
    ended or been waited for by now, so what is left is a library's helper cut short by a signal
    (glfw's import runs a ``python -c`` version check that waits for a line on its stdin: a
    SIGTERM there left it to print a traceback into the command's stderr after the command had
@@ -94,6 +95,13 @@ def _end_children() -> None:
     import os
     import signal
 
+    # multiprocessing's resource tracker (a child once a spawned pool ran: olpsim regress) is told to end
+    # and waited for, so it still removes what it tracks; the ordinary exit only closed its pipe
+    tracker = getattr(sys.modules.get("multiprocessing.resource_tracker"), "_resource_tracker", None)
+    try:
+        getattr(tracker, "_stop", lambda: None)()
+    except Exception:  # noqa: BLE001 - a private helper of CPython's: without it the tracker is killed below
+        pass
     for pid in _children():
         try:
             os.kill(pid, signal.SIGKILL)

@@ -37,6 +37,7 @@ BEFORE = "import sys; sys.argv[0] = 'olpsim'; from olpsim.cli import run_command
 AFTER = "import sys; sys.argv[0] = 'olpsim'; from olpsim.cli import console; console()"
 FLOOR_BEFORE = "import OCP.STEPControl"
 FLOOR_AFTER = "import os, OCP.STEPControl; os._exit(0)"
+HEADING = "## Ending a command (issue 29)"
 
 
 def once(argv: list[str], env: dict) -> tuple[float, float]:
@@ -88,7 +89,7 @@ def main(argv=None) -> int:
         ("`olpsim emit` examples/pick_place", ["emit", pick, "--out", str(tmp / "out"), "--overwrite"]),
         ("`olpsim inspect` examples/pick_place", ["inspect", pick]),
     ]
-    lines = ["## Ending a command (issue 29)", "",
+    lines = [HEADING, "",
              f"Run {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, CPython {platform.python_version()}, "
              f"{platform.system()} {platform.release()}, {os.cpu_count()} cores (shared). `python bench/bench_exit.py "
              f"--pairs {args.pairs}`: {args.pairs} pairs per row, each pair *before* (the command's run, then the "
@@ -114,13 +115,10 @@ def main(argv=None) -> int:
               "its process imported: `emit` reads the STEP file in a forked child (which already ends with "
               "`os._exit`), so its parent unloads MuJoCo, Pinocchio, coal, trimesh and scipy, not OpenCASCADE.", "",
               f"Total {time.perf_counter() - t_all:.0f} s.", ""]
-    text = "\n".join(lines)
-    print(text)
-    if args.write:
-        sys.path.insert(0, str(ROOT / "bench"))
-        from bench_sections import write_section
+    sys.path.insert(0, str(ROOT / "bench"))
+    from bench_sections import publish
 
-        write_section(ROOT / "bench" / "RESULTS.md", "## Ending a command (issue 29)", text)
+    publish(HEADING, "\n".join(lines), args.write)
     return 0
 
 

@@ -21,3 +21,10 @@ def write_section(path: Path, heading: str, text: str) -> None:
     else:
         parts.append(("\n" if parts and not parts[-1].endswith("\n\n") else "") + body)
     path.write_text("".join(parts), encoding="utf-8")
+
+
+def publish(heading: str, text: str, write: bool) -> None:
+    """Print a bench script's section and, with ``write``, put it into bench/RESULTS.md."""
+    print(text)
+    if write:
+        write_section(Path(__file__).resolve().parent / "RESULTS.md", heading, text)

@@ -4,6 +4,7 @@ return home, not only to a step's or path's first move (docs/repair.md §2, §5)
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -95,7 +96,7 @@ def _epoch(monkeypatch):
     monkeypatch.setenv("SOURCE_DATE_EPOCH", EPOCH)
 
 
-def test_a_colliding_return_home_gets_vias_before_home(tmp_path):
+def test_a_colliding_return_home_gets_vias_before_home(tmp_path, capsys):
     pytest.importorskip("ompl")
     src = home_cell(tmp_path / "cell")
     before = olpsim.check(olpsim.read(src), replay=False)
@@ -111,6 +112,12 @@ def test_a_colliding_return_home_gets_vias_before_home(tmp_path):
     ms = motions(olpsim.plan(again))
     assert [x.source for x in ms[-1 - len(m.vias):]] == [v.name for v in m.vias] + ["home"]
     assert olpsim.check(again, replay=False).ok
+    rc, out, err = run(["inspect", str(tmp_path / "a"), "--json"], capsys)
+    assert rc == 0, err
+    assert [(v["name"], v["slot"], v["before"]) for v in json.loads(out)["vias"]] == [
+        (v.name, "home", None) for v in m.vias]
+    rc, out, err = run(["inspect", str(tmp_path / "a")], capsys)
+    assert rc == 0 and f"{m.vias[0].name}  before home, #1" in out, out + err
     write_repaired(result, cell, robot_for(cell.config), tmp_path / "b", replay=False)
     for name in ("cell.step", "cell.toml"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name

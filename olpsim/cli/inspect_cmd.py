@@ -72,7 +72,7 @@ def _print_text(cell, j: dict) -> None:
         print(f"step {s['number']:<3}    {s['name']}  ops {s['ops'] or '-'}  target {_xyzq(s)}{held}")
     for v in j["vias"]:
         held = f"  in {v['frame']}" if v["frame"] else ""
-        where = {"": f"{v['before']}", "home": "home"}.get(v["slot"], f"{v['before']}'s {v['slot']} stroke")
+        where = {"": f"{v['before']}", "home": "home"}.get(v["slot"], f"step {v['before']}'s {v['slot']} stroke")
         n = "-" if v["before"] is None else v["before"]
         print(f"via {n:<3}     {v['name']}  before {where}, #{v['k']}  target {_xyzq(v)}{held}")
     for p, cp in zip(j["paths"], cell.paths, strict=True):

@@ -4,12 +4,14 @@ A driver like :mod:`olpsim.pipeline` (it runs the stages in order, no stage impo
 
 1. plan, solve and verify the cell; every failing move is named by its findings;
 2. per failing move (a collision or clearance finding, a blended corner's into the move after it,
-   or a joint move through a limit or a singularity) that is the first move into a step or path,
+   or a joint move through a limit or a singularity) that a via can stand before (:func:`via_slot`:
+   the first move into a step or path, a step's approach or retract stroke, the return home),
    plan a joint path from the move's start to its end with OMPL's RRT-Connect on the verify
    stage's own checker (:mod:`.planner`, :mod:`.checker`), shorten it, and keep the fewest of
    its points whose joint moves pass the same checks (:func:`fewest`);
-3. add them to the cell as ``via_<n>_<k>`` tool models and verify the whole program again with
-   the real stages; a move whose last leg still fails gets one more via on the path before it.
+3. add them to the cell as ``via_<n>_<k>`` tool models (``via_<n>_approach_<k>``, ...) and verify
+   the whole program again with the real stages; a move whose last leg still fails gets one more via
+   on the path before it, and a move that fails only now is planned as in 2.
 
 The targets never move and none is dropped: a via is only a new pose a joint move runs through.
 """

@@ -216,3 +216,24 @@ def test_a_stroke_via_of_a_step_without_strokes_is_an_error_naming_it(tmp_path):
     with pytest.raises(InputError, match=r"via_2_approach_1 is a via before the approach stroke of step_2, which has "
                                          "none"):
         olpsim.plan(cell)
+
+
+def test_a_via_before_home_runs_once_after_a_repeated_loop(tmp_path):
+    from olpsim.plan.ir import Loop, MoveJ
+    from tests._cells import write_cell
+
+    def build(w):
+        t = _tool(w)
+        w.add("step_1", t, sp.pose(DOWN, (400, -100, 250)))
+        w.add("step_2", t, sp.pose(DOWN, (400, 100, 250)))
+        w.add("via_home_1", t, sp.pose(DOWN, (350, 50, 400)))
+
+    cell = olpsim.read(write_cell(tmp_path / "c", build, 'robot = "abb_irb120"\n[program]\ncycles = 2\n'))
+    (v,) = cell.vias
+    assert (v.slot, v.number, v.index, v.frame) == ("home", 0, 1, "")
+    program = olpsim.plan(cell)
+    first, loop, via, last = program.instructions
+    assert isinstance(loop, Loop) and all(getattr(i, "source", "") != "via_home_1" for i in loop.body)
+    assert isinstance(via, MoveJ) and via.source == "via_home_1" and via.label == "via" and via.zone.fine
+    assert first.source == last.source == "home"
+    assert olpsim.check(cell, replay=False).ok

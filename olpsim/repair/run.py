@@ -305,7 +305,8 @@ def via_slot(motions: list, k: int, numbers: dict[str, int]) -> tuple[str, int] 
     ins = motions[k].instruction
     src, label = ins.source, getattr(ins, "label", "")
     if src == "home":
-        return ("home", 0) if k == len(motions) - 1 else "it is the move out from home: there is no move before it"
+        return ("home", 0) if k == len(motions) - 1 else \
+            "it is the program's first move, to home from wherever the robot stands: there is no move before it"
     if src.lower().startswith("via_"):
         return "it is a move into a via drawn in the CAD; a via before it is a via of the move it leads to"
     n = numbers.get(src, 0)

@@ -237,3 +237,18 @@ def test_a_via_before_home_runs_once_after_a_repeated_loop(tmp_path):
     assert isinstance(via, MoveJ) and via.source == "via_home_1" and via.label == "via" and via.zone.fine
     assert first.source == last.source == "home"
     assert olpsim.check(cell, replay=False).ok
+
+
+def test_a_stroke_via_of_a_path_is_an_error_naming_it(tmp_path):
+    from olpsim.errors import InputError
+    from tests._cells import write_cell
+
+    def build(w):
+        t = _tool(w)
+        w.add("path_1", w.part("line", sw.line((400, -100, 250), (400, 100, 250))))
+        w.add("step_2", t, sp.pose(DOWN, (350, 100, 300)))
+        w.add("via_1_retract_1", t, sp.pose(DOWN, (400, 0, 350)))
+
+    with pytest.raises(InputError, match=r"via_1_retract_1 is a via before the retract stroke of step 1, but 1 is a "
+                                         "path"):
+        olpsim.read(write_cell(tmp_path / "c", build, 'robot = "abb_irb120"\n'))

@@ -200,22 +200,25 @@ def test_the_via_names_of_each_slot_read_back_as_that_slot():
             role_of(bad, "cell/x")
 
 
-def test_a_stroke_via_of_a_step_without_strokes_is_an_error_naming_it(tmp_path):
+@pytest.mark.parametrize(("first", "via", "says"), [
+    ("step_1", "via_2_approach_1", "via_2_approach_1 is a via before the approach stroke of step_2, which has none"),
+    ("path_1", "via_1_retract_1", "via_1_retract_1 is a via before the retract stroke of step 1, but 1 is a path"),
+], ids=["step-without-strokes", "path"])
+def test_a_stroke_via_where_there_is_no_stroke_is_an_error_naming_it(tmp_path, first, via, says):
     from olpsim.errors import InputError
     from tests._cells import write_cell
 
     def build(w):
         t = _tool(w)
-        w.add("step_1", t, sp.pose(DOWN, (400, -100, 250)))
+        if first == "path_1":
+            w.add("path_1", w.part("line", sw.line((400, -100, 250), (400, 100, 250))))
+        else:
+            w.add("step_1", t, sp.pose(DOWN, (400, -100, 250)))
         w.add("step_2", t, sp.pose(DOWN, (400, 100, 250)))
-        w.add("via_2_approach_1", t, sp.pose(DOWN, (400, 0, 350)))
+        w.add(via, t, sp.pose(DOWN, (400, 0, 350)))
 
-    cell = olpsim.read(write_cell(tmp_path / "c", build, 'robot = "abb_irb120"\n'))
-    (v,) = cell.vias
-    assert (v.slot, v.number, v.index) == ("approach", 2, 1)
-    with pytest.raises(InputError, match=r"via_2_approach_1 is a via before the approach stroke of step_2, which has "
-                                         "none"):
-        olpsim.plan(cell)
+    with pytest.raises(InputError, match=says):
+        olpsim.plan(olpsim.read(write_cell(tmp_path / "c", build, 'robot = "abb_irb120"\n')))
 
 
 def test_a_via_before_home_runs_once_after_a_repeated_loop(tmp_path):
@@ -237,18 +240,3 @@ def test_a_via_before_home_runs_once_after_a_repeated_loop(tmp_path):
     assert isinstance(via, MoveJ) and via.source == "via_home_1" and via.label == "via" and via.zone.fine
     assert first.source == last.source == "home"
     assert olpsim.check(cell, replay=False).ok
-
-
-def test_a_stroke_via_of_a_path_is_an_error_naming_it(tmp_path):
-    from olpsim.errors import InputError
-    from tests._cells import write_cell
-
-    def build(w):
-        t = _tool(w)
-        w.add("path_1", w.part("line", sw.line((400, -100, 250), (400, 100, 250))))
-        w.add("step_2", t, sp.pose(DOWN, (350, 100, 300)))
-        w.add("via_1_retract_1", t, sp.pose(DOWN, (400, 0, 350)))
-
-    with pytest.raises(InputError, match=r"via_1_retract_1 is a via before the retract stroke of step 1, but 1 is a "
-                                         "path"):
-        olpsim.read(write_cell(tmp_path / "c", build, 'robot = "abb_irb120"\n'))

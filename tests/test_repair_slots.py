@@ -149,6 +149,8 @@ def test_colliding_strokes_of_a_step_in_a_fixture_get_vias_written_inside_the_fi
     assert labels[r - len(retract):r] == [(n, "via") for n in retract]  # target, (grasp), vias, retract point
     rc, out, err = run(["verify", str(tmp_path / "a"), "--no-replay"], capsys)
     assert rc == 0, out + err
+    write_repaired(result, cell, robot_for(cell.config), tmp_path / "b", replay=False)  # the same bytes again
+    assert (tmp_path / "a" / "cell.step").read_bytes() == (tmp_path / "b" / "cell.step").read_bytes()
 
 
 @pytest.mark.parametrize("calibrate", [False, True], ids=["as-drawn", "calibrated"])

@@ -42,9 +42,9 @@ CONTROL_CODE	= 00000000 00000000;
   23:  UFRAME_NUM=1 ;
   24:J P[2] 20% FINE     ;
   25:  !path_1 path ;
-  26:C P[3]     ;
+  26:C P[3]    
     :  P[4] 100mm/sec FINE     ;
-  27:C P[5]     ;
+  27:C P[5]    
     :  P[6] 100mm/sec FINE     ;
   28:L P[7] 100mm/sec FINE     ;
   29:  !step_2A approach ;

@@ -39,22 +39,27 @@ Decisions (docs/fanuc-ls.md):
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ... import conventions as cv
+from ...errors import InputError
 from ...plan import ir
 from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
 from ..job import Job
-from ..model import DEFAULT_READ
-from .dialects import dialect, program_name
+from ..model import DEFAULT_READ, FrameData, ProgramFile, ReadOptions, ToolData, Where
+from .dialects import Dialect, dialect, program_name
+from .reader import config_text, frame_name, read_ls, tool_name
 
 if TYPE_CHECKING:
     from ...ik.program import Branch, SolvedMotion, SolvedProgram
     from ...robot.spec import RobotSpec
+    from ...scene.config import CellConfig
+    from ..roundtrip import Difference
 
 EOL = "\r\n"
 DECIMALS = 3  # mm and deg in /POS: the round trip holds 0.001 mm / 0.001 deg
@@ -72,21 +77,9 @@ class LsPost(PostProcessor):
     language = "ls"
     extension = ".LS"
     reads = (".ls",)
-
-    def config_of(self, spec, joints, branch):
-        """N/F from J5, U/D, T/B, then the turns of J4-J6."""
-        if branch is None:
-            return None
-        q = np.asarray(joints, dtype=float)
-        flip_n = int(round(float(np.degrees(q[4])), 9) < 0.0)
-        return (flip_n, int(bool(branch.elbow_down)), int(bool(branch.rear)),
-                *(cv.fanuc_turn(q[j]) for j in cv.FANUC_TURN_JOINTS))
-
-    def read_program(self, files, options=DEFAULT_READ):
-        from .reader import read_ls
-
-        (name, text), = files.items()
-        return read_ls(text, name)
+    wait_resolution_s = 0.01  # WAIT t(sec) is written with 2 decimals
+    #: cell.toml [program] dialect names the controller (:mod:`.dialects`); max_positions lowers its P[] limit.
+    cell_keys = frozenset({"dialect", "max_positions"})
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:
@@ -95,16 +88,83 @@ class LsPost(PostProcessor):
         except CodegenError as e:
             raise CodegenError(f"{spec.name}: {e}") from None
 
-    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
-        """``{"config": "F U T, t1, t2, t3"}`` of a joint solution (kinematic joints, rad)."""
-        if branch is None:
-            return {}
+    @staticmethod
+    def dialect_of(spec: RobotSpec) -> Dialect:
+        """The robot's Fanuc controller (:mod:`.dialects`): the one table the CONFIG's turn joints,
+        the names and the limits come from, for writing, reading back and ``verify --program``."""
         try:
-            turns = dialect(spec.dialect).turn_joints
-        except CodegenError:
-            turns = cv.FANUC_TURN_JOINTS
-        q = spec.to_controller(np.asarray(joints, dtype=float))
-        return {"config": cv.fanuc_config(q, branch.rear, branch.elbow_down, turns)}
+            return dialect(spec.dialect)
+        except CodegenError as e:
+            raise CodegenError(f"{spec.name}: {e}") from None
+
+    def config_of(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> tuple[int, ...] | None:
+        """The CONFIG of joints (the model's, rad) on a branch, as the reader hands it on
+        (:func:`.reader.config_value`): N (J5 < 0), D (the elbow down), B (the wrist centre behind
+        J1) as 1, then the turn numbers of the dialect's ``turn_joints``, all in controller joint
+        values (a coupled J3 against the horizontal: :meth:`RobotSpec.to_controller`)."""
+        if branch is None:
+            return None
+        q = np.asarray(spec.to_controller(np.asarray(joints, dtype=float)), dtype=float)
+        flip_n = int(round(float(np.degrees(q[4])), 9) < 0.0)
+        return (flip_n, int(bool(branch.elbow_down)), int(bool(branch.rear)),
+                *(cv.fanuc_turn(q[j]) for j in self.dialect_of(spec).turn_joints))
+
+    def configuration(self, spec: RobotSpec, joints: np.ndarray, branch: Branch | None) -> dict:
+        """``{"config": "F U T, t1, t2, t3"}`` of a joint solution, as the program writes it."""
+        c = self.config_of(spec, joints, branch)
+        return {} if c is None else {"config": config_text(c)}
+
+    def check_cell(self, config: CellConfig) -> None:
+        """Also the speeds a J or L move cannot state: a TP speed is a whole 1-100 % or 1-2000 mm/sec."""
+        super().check_cell(config)
+        pct, mm_s = config.motion.joint_speed_pct, config.motion.linear_speed_mm_s
+        if pct != round(pct) or not 1 <= pct <= MAX_JOINT_PCT:
+            raise InputError(f"{config.key('motion.joint_speed_pct')}: {pct:g} %; a Fanuc J move takes a whole "
+                             f"1-{MAX_JOINT_PCT} %")
+        if mm_s != round(mm_s) or not 1 <= mm_s <= MAX_MM_SEC:
+            raise InputError(f"{config.key('motion.linear_speed_mm_s')}: {mm_s:g} mm/s; a Fanuc L or C move takes "
+                             f"a whole 1-{MAX_MM_SEC} mm/sec")
+
+    # -- the reader and what the program states ------------------------------------------
+    def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:
+        if len(files) != 1:
+            raise CodegenError(f"a TP program here is one .LS file, got {len(files)}: {', '.join(sorted(files))}")
+        (name, text), = files.items()
+        return read_ls(text, name, options.max_steps)
+
+    def statement(self, job: Job, m: SolvedMotion) -> dict[str, object]:
+        """``J``: the whole percent (``joint_pct``); ``L``/``C``: the whole mm/sec (``tcp``); every
+        point FINE (no reorientation speed: the controller's own)."""
+        ins = m.instruction
+        out: dict[str, object] = {"zone": None, "speed_data": (), "zone_data": ()}  # the reader's "none"
+        if isinstance(ins, ir.MoveJ):
+            out["joint_pct"] = float(round(ins.speed.joint_pct))
+        else:
+            out["tcp"] = round(ins.speed.tcp * 1000.0) / 1000.0
+        return out
+
+    def tool_statement(self, job: Job) -> ToolData:
+        """``UT : 1`` with ``UTOOL_NUM=1``: the controller's tool 1 (its TCP is not in the program)."""
+        return ToolData(tool_name(TOOL_NUMBER), number=TOOL_NUMBER)
+
+    def frame_statements(self, job: Job) -> dict[str, FrameData]:
+        """Per frame its user frame number: ``UF 0`` World (the robot base), else the controller's
+        user frame (its value is not in the program)."""
+        post = LsPost()
+        post.begin(job)
+        out = {}
+        for frame, k in post.frame_numbers.items():
+            out[frame] = FrameData(frame_name(k), np.eye(4) if k == BASE_USER_FRAME else None, number=k or None)
+        return out
+
+    def check_files(self, job: Job, files: Mapping[str, str]) -> list[Difference]:
+        """The file rules of an ASCII TP program (:func:`.files.check_ls`): its sections, its name,
+        ``/MN`` numbered 1, 2, ... and ``LINE_COUNT``, ``DEFAULT_GROUP``."""
+        from ..roundtrip import Difference
+        from .files import check_ls
+
+        return [Difference("file", None, Where(name, line), want, got)
+                for name, text in files.items() for line, want, got in check_ls(name, text)]
 
     def is_generated(self, text: str) -> bool:
         """The first ``/MN`` line is the comment ``!Generated by olpsim``."""
@@ -114,25 +174,12 @@ class LsPost(PostProcessor):
         i = lines.index("/MN") + 1
         return i < len(lines) and lines[i].replace(" ", "").startswith("1:!" + GENERATED_MARK.replace(" ", ""))
 
-    def read(self, text: str):
-        from .read import read_ls
-
-        return read_ls(text)
-
-    def compare(self, job: Job, files: dict[str, str]) -> list[str]:
-        from .compare import compare_job
-
-        return compare_job(self, job, files)
-
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel:
         return ZoneModel((), into_arcs=False, why=ZONE_WHY)
 
     def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
         out = ["Fanuc: every point is FINE; CNT is not a distance olpsim can verify (docs/fanuc-ls.md §5)"]
-        try:
-            t = dialect(spec.dialect).turn_joints
-        except CodegenError:
-            t = cv.FANUC_TURN_JOINTS
+        t = self.dialect_of(spec).turn_joints
         out.append("Fanuc: the CONFIG turn numbers are those of " + ", ".join(f"J{j + 1}" for j in t)
                    + " (sources disagree: compare with a position saved on the controller)")
         if spec.coupled:
@@ -143,10 +190,7 @@ class LsPost(PostProcessor):
     def begin(self, job: Job) -> None:
         spec, prog = job.spec, job.program
         self.job = job
-        try:
-            d = dialect(spec.dialect)
-        except CodegenError as e:
-            raise CodegenError(f"{spec.name}: {e}") from None
+        d = self.dialect_of(spec)
         self.dialect = d
         self.name = program_name(prog.name, d.name)
         used: list[str] = []
@@ -221,10 +265,10 @@ class LsPost(PostProcessor):
 
     def config_text(self, m: SolvedMotion, joints: np.ndarray | None, branch: Branch | None) -> str:
         """The CONFIG of one verified solution of ``m`` (its target's or its circle point's)."""
-        c = self.configuration(self.job.spec, joints, branch).get("config") if joints is not None else None
+        c = self.config_of(self.job.spec, joints, branch) if joints is not None else None
         if c is None:
             raise CodegenError(f"{m.name}: no CONFIG for the verified branch (an arm without OPW geometry)")
-        return str(c)
+        return config_text(c)
 
     def home_joints(self, m: SolvedMotion) -> np.ndarray:
         """The home move's joints in controller values (a coupled J3 against the horizontal)."""
@@ -318,7 +362,7 @@ class LsPost(PostProcessor):
         self.emit(f"  WAIT DI[{int(ins.signal)}]={'ON' if ins.value else 'OFF'}")
 
     def wait(self, ins: ir.Wait) -> None:
-        self.emit(f"  WAIT {fmt(ins.seconds, 2)}(sec)")
+        self.emit(f"  WAIT {fmt(self.stated_time(ins.seconds) or 0.0, 2)}(sec)")
 
     def loop_begin(self, loop: ir.Loop) -> None:
         self.labels += 1
@@ -359,12 +403,14 @@ class LsPost(PostProcessor):
         statements = head + self.code + body
         self.code = []
         numbered, n = [], 0
-        for s in statements:
+        for k, s in enumerate(statements):
+            # a statement ends with ";", after its continuation lines (a C move's end point)
+            end = "" if k + 1 < len(statements) and statements[k + 1].startswith(":") else " ;"
             if s.startswith(":"):
-                numbered.append(f"    {s} ;")
+                numbered.append(f"    {s}{end}")
             else:
                 n += 1
-                numbered.append(f"{n:4d}:{s} ;")
+                numbered.append(f"{n:4d}:{s}{end}")
         if n > self.dialect.max_lines:
             raise CodegenError(f"{self.name}: {n} lines; the {self.dialect.name} takes at most "
                                f"{self.dialect.max_lines} in one program; olpsim does not split programs yet")

@@ -1,4 +1,4 @@
-"""The Fanuc TP post (``ls``): structure, reader, round trip, limits, and CONFIG re-solving (docs/fanuc-ls.md)."""
+"""The Fanuc TP post (``ls``): structure, file rules, round trip, limits, and CONFIG re-solving (docs/fanuc-ls.md)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,9 @@ from olpsim.cli import main
 from olpsim.codegen import CodegenError, job_from_report, render
 from olpsim.codegen.ls import LsPost
 from olpsim.codegen.ls.dialects import DIALECTS, program_name
-from olpsim.codegen.ls.read import read_ls
+from olpsim.codegen.ls.files import check_ls
+from olpsim.codegen.ls.reader import read_ls
+from olpsim.codegen.model import Dwell, SetOut
 from olpsim.codegen.registry import post_for
 from olpsim.errors import InputError
 from olpsim.ik import solve
@@ -27,7 +29,7 @@ from olpsim.scene import load_cell
 
 from _robots import OPW_LS
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 CELL = ROOT / "examples" / "lrmate_cell"
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}
 
@@ -60,12 +62,11 @@ def test_structure_line_numbers_and_positions(emitted):
     sections = [s for s in lines if s.startswith("/")]
     assert sections == ["/PROG  LRMATE", "/ATTR", "/MN", "/POS", "/END"]
     assert "DEFAULT_GROUP\t= 1,*,*,*,*;" in lines
-    prog = read_ls(text)
-    numbers = [s.number for s in prog.statements]
-    assert numbers == list(range(1, len(numbers) + 1)) and int(prog.attrs["LINE_COUNT"]) == len(numbers)
-    ops = [s.op for s in prog.statements if s.op != "COMMENT"]
-    assert ops[:2] == ["UFRAME", "UTOOL"]
-    assert {"J", "L", "C", "DO", "WAIT", "RSET", "LBL", "RINC", "IFJMP"} <= set(ops)
+    assert check_ls("LRMATE.LS", text) == []
+    prog = read_ls(text, "LRMATE.LS")
+    assert {m.kind for m in prog.moves} == {"MoveAbsJ", "MoveJ", "MoveL", "MoveC"}
+    assert any(isinstance(s, SetOut) for s in prog.steps) and any(isinstance(s, Dwell) for s in prog.steps)
+    assert "  26:C P[3]    \r\n    :  P[4] 100mm/sec FINE     ;\r\n" in text  # the end point ends the statement
     assert post_for("ls").is_generated(text)
     assert "CONFIG turns J4 J5 J6" in text and "UF 1 = frame_table (World)" in text
 
@@ -77,33 +78,44 @@ def test_round_trip_is_clean_and_catches_changes(emitted):
     (name, text), = files.items()
     first_config = text.index("CONFIG : '") + len("CONFIG : '")
     bad = text[:first_config] + ("F" if text[first_config] == "N" else "N") + text[first_config + 1:]
-    assert any("CONFIG" in d for d in post.compare(job, {name: bad}))
+    assert "config" in [d.code for d in post.compare(job, {name: bad})]
     moved = text.replace("X =      300.000  mm", "X =      300.002  mm", 1)
-    assert moved != text and any("mm" in d for d in post.compare(job, {name: moved}))
+    assert moved != text and "target" in [d.code for d in post.compare(job, {name: moved})]
     cnt = text.replace("100mm/sec FINE", "100mm/sec CNT50", 1)
-    assert any("CNT50" in d for d in post.compare(job, {name: cnt}))
+    (d,) = post.compare(job, {name: cnt})
+    assert d.code == "unreadable" and "CNT50" in str(d.got)
 
 
 def test_home_is_written_in_controller_joint_values(emitted):
     job, _ = emitted
-    prog = read_ls(_text(emitted))
-    home = [p for p in prog.positions.values() if p.joints is not None]
-    assert home and all(np.allclose(p.joints, [0, 0, 0, 0, -90, 0]) for p in home)
+    prog = read_ls(_text(emitted), "LRMATE.LS")
+    home = [m for m in prog.moves if m.kind == "MoveAbsJ"]
+    assert len(home) == 2 and all(np.allclose(m.joints, np.radians([0, 0, 0, 0, -90, 0])) for m in home)
 
 
 @pytest.mark.parametrize("mutate, message", [
-    (lambda t: t.replace("  20:", "  21:", 1), "line number 21 where 20"),
-    (lambda t: t.replace("LINE_COUNT\t= ", "LINE_COUNT\t= 1", 1), "LINE_COUNT"),
-    (lambda t: t.replace("J P[2] ", "J P[99] ", 1), "P[99] is used but not defined"),
-    (lambda t: t.replace("P[3]{", "P[2]{", 1), "P[2] is defined twice"),
-    (lambda t: t.replace("/END", "", 1), "expected /END"),
-    (lambda t: t.replace("    :  P[", "    :  Q[", 1), "continuation"),
+    (lambda t: t.replace("  20:", "  21:", 1), "line number 20"),
+    (lambda t: t.replace("LINE_COUNT\t= ", "LINE_COUNT\t= 1", 1), "LINE_COUNT = 49"),
+    (lambda t: t.replace("/END", "", 1), "/PROG /ATTR /MN /POS /END"),
+    (lambda t: t.replace("/PROG  LRMATE", "/PROG  LRMATE2", 1), "/PROG LRMATE"),
+])
+def test_file_rules_name_the_broken_one(emitted, mutate, message):
+    bad = mutate(_text(emitted))
+    assert bad != _text(emitted)
+    assert [want for _, want, _ in check_ls("LRMATE.LS", bad)] == [message]
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda t: t.replace("J P[2] ", "J P[99] ", 1), "P[99] is not in /POS"),
+    (lambda t: t.replace("P[3]{", "P[2]{", 1), "P[2] twice"),
+    (lambda t: t.replace("/END", "", 1), "/END missing"),
+    (lambda t: t.replace("    :  P[", "    :  Q[", 1), "'Q[4]': a position P[n]"),
 ])
 def test_reader_rejects_broken_programs(emitted, mutate, message):
     bad = mutate(_text(emitted))
     assert bad != _text(emitted)
     with pytest.raises(InputError, match=message.replace("[", r"\[").replace("]", r"\]")):
-        read_ls(bad)
+        read_ls(bad, "LRMATE.LS")
 
 
 def test_too_many_positions_or_lines_is_refused(emitted):

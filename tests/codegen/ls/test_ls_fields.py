@@ -1,0 +1,146 @@
+"""Every field the Fanuc TP post writes, edited in an emitted ``.LS``: the read-back names it, and
+``verify --program`` reads the changed value (issue 28); what the reader refuses names the line
+and the construct."""
+
+from __future__ import annotations
+
+import math
+import shutil
+
+import numpy as np
+import pytest
+from _roundtrip import ROOT, Edit, apply, check_edit, emitted
+
+from olpsim import conventions as cv
+from olpsim import pipeline
+from olpsim.codegen.model import Dwell, SetOut
+from olpsim.errors import InputError
+from olpsim.program import ProgramReadError, read_program
+
+CELL = "lrmate_cell"
+
+
+def _dwells(p) -> list[Dwell]:
+    return [s for s in p.steps if isinstance(s, Dwell)]
+
+
+FIELDS = [
+    Edit("joint speed", ".LS", "J P[2] 20%", "J P[2] 30%", "joint_pct", lambda p: p.moves[1].joint_pct == 30),
+    Edit("home speed", ".LS", "J P[1] 20%", "J P[1] 25%", "joint_pct", lambda p: p.moves[0].joint_pct == 25),
+    Edit("linear speed", ".LS", "L P[7] 100mm/sec", "L P[7] 150mm/sec", "tcp",
+         lambda p: p.moves[4].tcp == pytest.approx(0.15)),
+    Edit("arc speed", ".LS", ":  P[4] 100mm/sec", ":  P[4] 120mm/sec", "tcp",
+         lambda p: p.moves[2].tcp == pytest.approx(0.12)),
+    Edit("home joints", ".LS", "J2=        0.000 deg", "J2=        5.000 deg", "joints",
+         lambda p: p.moves[0].joints[1] == pytest.approx(math.radians(5))),
+    Edit("position", ".LS", "X =      300.000  mm", "X =      300.002  mm", "target",
+         lambda p: p.moves[1].target.T_B_T[0, 3] == pytest.approx(0.300002)),
+    Edit("position without its zero", ".LS", "Z =       60.000  mm", "Z =        -.377  mm", "target",
+         lambda p: p.moves[1].target.T_B_T[2, 3] == pytest.approx(-0.000377)),
+    Edit("orientation", ".LS", "R =     -120.000 deg", "R =     -121.000 deg", "target",
+         lambda p: np.allclose(p.moves[1].target.T_B_T, cv.pose_from_fanuc([300, 210, 60], [180, 0, -121]))),
+    Edit("circle point", ".LS", "X =      328.770  mm", "X =      329.770  mm", "via",
+         lambda p: p.moves[2].via.T_B_T[0, 3] == pytest.approx(0.32977)),
+    Edit("CONFIG letter", ".LS", "CONFIG : 'N U T", "CONFIG : 'F U T", "config",
+         lambda p: p.moves[1].target.config[0] == 0),
+    Edit("CONFIG turn", ".LS", "'N U T, 0, 0, 0'", "'N U T, 0, 0, 1'", "config",
+         lambda p: p.moves[1].target.config[5] == 1),
+    Edit("circle point CONFIG", ".LS", "CONFIG : 'N U T", "CONFIG : 'N D T", "via_config",
+         lambda p: p.moves[2].via.config[1] == 1, nth=2),
+    Edit("kind", ".LS", "L P[7] 100mm/sec FINE", "J P[7] 20% FINE", "kind", lambda p: p.moves[4].kind == "MoveJ"),
+    Edit("output", ".LS", "DO[1]=ON", "DO[2]=ON", "signal",
+         lambda p: [s for s in p.steps if isinstance(s, SetOut)][0].signal == 2),
+    Edit("output value", ".LS", "DO[1]=ON", "DO[1]=OFF", "value",
+         lambda p: not [s for s in p.steps if isinstance(s, SetOut)][0].value),
+    Edit("dwell", ".LS", "WAIT 0.50(sec)", "WAIT 0.60(sec)", "wait", lambda p: _dwells(p)[0].seconds == 0.6),
+    Edit("dwell without its zero", ".LS", "WAIT 0.50(sec)", "WAIT .70(sec)", "wait",
+         lambda p: _dwells(p)[0].seconds == 0.7),
+    Edit("cycles", ".LS", "IF R[1]<2,", "IF R[1]<3,", "extra", lambda p: len(p.moves) == 2 + 3 * 10),
+    Edit("loop counter start", ".LS", "R[1]=0 ;", "R[1]=1 ;", "missing", lambda p: len(p.moves) == 2 + 10),
+    Edit("line number", ".LS", "  20:  R[1]=0", "  21:  R[1]=0", "file"),
+    Edit("LINE_COUNT", ".LS", "LINE_COUNT\t= 49;", "LINE_COUNT\t= 48;", "file"),
+    Edit("program name", ".LS", "/PROG  LRMATE", "/PROG  OTHER", "file", lambda p: p.name == "OTHER"),
+    Edit("motion groups", ".LS", "DEFAULT_GROUP\t= 1,*,*,*,*;", "DEFAULT_GROUP\t= 1,1,*,*,*;", "file"),
+    Edit("a section out of order", ".LS", "/POS\r\n", "/APPL\r\n/POS\r\n", "file"),
+]
+
+
+@pytest.mark.parametrize("edit", FIELDS, ids=[e.name for e in FIELDS])
+def test_an_edited_field_of_lrmate_cell_is_a_difference(edit, tmp_path):
+    check_edit(CELL, edit, tmp_path)
+
+
+def _everywhere(pairs: list[tuple[str, str]]) -> dict[str, str]:
+    _, _, files = emitted(CELL)
+    (name, text), = files.items()
+    for old, new in pairs:
+        assert old in text
+        text = text.replace(old, new)
+    return {name: text}
+
+
+@pytest.mark.parametrize(("pairs", "code", "read"), [
+    ([("UTOOL_NUM=1", "UTOOL_NUM=2"), ("UT : 1", "UT : 2")], "tool",
+     lambda p: [t.number for t in p.tools] == [2] and {m.tool for m in p.moves} == {"UT2"}),
+    ([("UFRAME_NUM=1", "UFRAME_NUM=2"), ("UF : 1", "UF : 2")], "frame",
+     lambda p: [f.number for f in p.frames] == [2]),
+], ids=["tool number", "user frame number"])
+def test_a_renumbered_tool_or_user_frame_is_a_difference(pairs, code, read, tmp_path):
+    """The tool and user frame are the controller's, named by number in UTOOL_NUM / UFRAME_NUM and in
+    every position: renumbered throughout, the program reads, and names another one."""
+    cell, report, _ = emitted(CELL)
+    edited = _everywhere(pairs)
+    assert code in [d.code for d in pipeline.readback(report, cell, edited)]
+    (name, text), = edited.items()
+    (tmp_path / name).write_text(text, newline="")
+    assert read(read_program(tmp_path / name))
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("L P[7] 100mm/sec FINE", "L P[7] 100mm/sec CNT50", r":49: CNT50: only FINE"),
+    ("L P[7] 100mm/sec FINE", "L P[7] 100mm/sec FINE ACC50", r":49: ACC50: a motion option"),
+    ("WAIT 0.50(sec)", "WAIT DI[2]=ON TIMEOUT,LBL[1]", r":55: TIMEOUT,LBL\[1\]: a wait's time-out"),
+    ("J6=        0.000 deg\r\n};", "J6=        0.000 deg,\r\n\tE1=      100.000  mm\r\n};",
+     r":77: P\[1\] has extended axis E1: external axes are not modelled"),
+    ("J6=        0.000 deg\r\n};", "J6=        0.000 deg\r\n   GP2:\r\n\tUF : 1, UT : 1,\r\n};",
+     r":77: P\[1\] has motion group GP2"),
+    ("  26:C P[3]    \r\n", "  26:C P[3]     ;\r\n",
+     r":46: ':  P\[4\] 100mm/sec FINE +;' is an unnumbered ':' line, and the statement of line 45 ends with ';'"),
+], ids=["CNT", "ACC", "TIMEOUT", "extended axis", "second group", "C ended early"])
+def test_what_the_reader_refuses_is_unreadable_and_named_with_its_line(old, new, message, tmp_path):
+    """CNT, motion options and time-outs are not read; extended axes (issue 29 item 3) are refused,
+    never dropped: the read-back cannot read the file, and verify --program names the line and what
+    it met there."""
+    cell, report, files = emitted(CELL)
+    edited = apply(files, Edit("refused", ".LS", old, new, "unreadable"))
+    assert [d.code for d in pipeline.readback(report, cell, edited)] == ["unreadable"]
+    (name, text), = edited.items()
+    (tmp_path / name).write_text(text, newline="")
+    with pytest.raises(ProgramReadError, match=r"^LRMATE\.LS" + message):
+        read_program(tmp_path / name)
+
+
+def test_a_dwell_below_the_wait_resolution_is_refused_at_cell_toml(tmp_path):
+    """WAIT t(sec) states hundredths: 0.004 s would be written WAIT 0.00(sec), no wait at all."""
+    cell_dir = tmp_path / CELL
+    shutil.copytree(ROOT / "examples" / CELL, cell_dir)
+    toml = cell_dir / "cell.toml"
+    text = toml.read_text()
+    toml.write_text(text.replace("wait_s = 0.5", "wait_s = 0.004", 1))
+    with pytest.raises(InputError, match=r"operations\.A\.wait_s.*0\.004 s would be written as no wait at all"):
+        pipeline.read(cell_dir)
+    toml.write_text(text.replace("wait_s = 0.5", "wait_s = 0.01", 1))
+    assert pipeline.read(cell_dir).config.operations[0].wait_s == 0.01
+
+
+@pytest.mark.parametrize(("old", "new", "key"), [
+    ("joint_speed_pct = 20", "joint_speed_pct = 20.5", "joint_speed_pct"),
+    ("linear_speed_mm_s = 100", "linear_speed_mm_s = 2500", "linear_speed_mm_s"),
+])
+def test_a_speed_a_tp_move_cannot_state_is_refused_at_cell_toml(old, new, key, tmp_path):
+    cell_dir = tmp_path / CELL
+    shutil.copytree(ROOT / "examples" / CELL, cell_dir)
+    toml = cell_dir / "cell.toml"
+    toml.write_text(toml.read_text().replace(old, new, 1))
+    with pytest.raises(InputError, match=rf"motion\.{key}.*a Fanuc"):
+        pipeline.read(cell_dir)

@@ -11,8 +11,8 @@ Layout (docs/fanuc-ls.md §1)::
        n:  UTOOL_NUM=1 ;
        n:J P[1] 20% FINE    ;       home: a joint position in controller values
        n:L P[2] 100mm/sec FINE    ;
-       n:C P[3]    ;                circle point, then the continuation line with the end point:
-        :  P[4] 100mm/sec FINE    ;
+       n:C P[3]                     circle point (no ";"), then the continuation line with the end
+        :  P[4] 100mm/sec FINE    ;   point that ends the statement
        n:  DO[1]=ON ;  WAIT DI[2]=ON ;  WAIT 0.50(sec) ;
        n:  R[1]=0 ;  LBL[1] ; ...  R[1]=R[1]+1 ;  IF R[1]<3,JMP LBL[1] ;
     /POS
@@ -30,10 +30,14 @@ Decisions (docs/fanuc-ls.md):
   controller's corner for it is not published; the report says so.
 - CONFIG letters from the verified branch (F when J5 >= 0, U/D the elbow, T/B the wrist centre in
   front of or behind J1) and the turn numbers of the dialect's ``turn_joints`` (J4, J5, J6 by
-  default), all in controller joint values (:func:`olpsim.conventions.fanuc_config`).
+  default), all in controller joint values: :meth:`LsPost.config_of`, the one encoding the post
+  writes, its read-back compares and ``olpsim verify --program`` matches.
+- Before the file is written, :mod:`.reader` reads it back for the generic comparison
+  (:mod:`olpsim.codegen.roundtrip`); the header's rules are :mod:`.files`.
 - Joint values written anywhere are the controller's: a coupled J3 (``RobotSpec.j23_factor``) is
   measured against the horizontal.
-- The speeds are whole numbers (1-100 %, mm/sec): a cell asking for another is refused, not rounded.
+- The speeds are whole numbers (1-100 %, mm/sec) and a dwell has two decimals: a cell asking for
+  another speed or a dwell below 0.01 s is refused at cell.toml (:meth:`LsPost.check_cell`).
 - A wait for an input with a time-out is refused (it needs $WAITTMOUT and a label, not written yet).
 """
 

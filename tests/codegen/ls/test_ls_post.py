@@ -93,27 +93,22 @@ def test_home_is_written_in_controller_joint_values(emitted):
     assert len(home) == 2 and all(np.allclose(m.joints, np.radians([0, 0, 0, 0, -90, 0])) for m in home)
 
 
-@pytest.mark.parametrize("mutate, message", [
-    (lambda t: t.replace("  20:", "  21:", 1), "line number 20"),
-    (lambda t: t.replace("LINE_COUNT\t= ", "LINE_COUNT\t= 1", 1), "LINE_COUNT = 49"),
-    (lambda t: t.replace("/END", "", 1), "/PROG /ATTR /MN /POS /END"),
-    (lambda t: t.replace("/PROG  LRMATE", "/PROG  LRMATE2", 1), "/PROG LRMATE"),
+@pytest.mark.parametrize("old, new, rule, message", [
+    ("  20:", "  21:", True, "line number 20"),
+    ("LINE_COUNT\t= ", "LINE_COUNT\t= 1", True, "LINE_COUNT = 49"),
+    ("/END", "", True, "/PROG /ATTR /MN /POS /END"),
+    ("/PROG  LRMATE", "/PROG  LRMATE2", True, "/PROG LRMATE"),
+    ("J P[2] ", "J P[99] ", False, "P[99] is not in /POS"),
+    ("P[3]{", "P[2]{", False, "P[2] twice"),
+    ("/END", "", False, "/END missing"),
+    ("    :  P[", "    :  Q[", False, "'Q[4]': a position P[n]"),
 ])
-def test_file_rules_name_the_broken_one(emitted, mutate, message):
-    bad = mutate(_text(emitted))
+def test_broken_programs_are_named_by_the_file_rules_or_the_reader(emitted, old, new, rule, message):
+    bad = _text(emitted).replace(old, new, 1)
     assert bad != _text(emitted)
-    assert [want for _, want, _ in check_ls("LRMATE.LS", bad)] == [message]
-
-
-@pytest.mark.parametrize("mutate, message", [
-    (lambda t: t.replace("J P[2] ", "J P[99] ", 1), "P[99] is not in /POS"),
-    (lambda t: t.replace("P[3]{", "P[2]{", 1), "P[2] twice"),
-    (lambda t: t.replace("/END", "", 1), "/END missing"),
-    (lambda t: t.replace("    :  P[", "    :  Q[", 1), "'Q[4]': a position P[n]"),
-])
-def test_reader_rejects_broken_programs(emitted, mutate, message):
-    bad = mutate(_text(emitted))
-    assert bad != _text(emitted)
+    if rule:  # a header rule: the reader skips the header
+        assert [want for _, want, _ in check_ls("LRMATE.LS", bad)] == [message]
+        return
     with pytest.raises(InputError, match=message.replace("[", r"\[").replace("]", r"\]")):
         read_ls(bad, "LRMATE.LS")
 
@@ -228,3 +223,28 @@ def test_config_letters_follow_the_geometry():
     sols = {_config(s.joints).split(",")[0]: s.joints for s in solve(SPEC, KIN.fk(front))}
     assert {"N U T", "N D T"} <= set(sols)
     assert np.cos(sols["N D T"][1]) < np.cos(sols["N U T"][1])
+
+
+def test_the_dialect_is_the_one_table_of_the_config_turns(monkeypatch):
+    """The CONFIG turn numbers the post writes, its read-back compares and verify --program matches
+    (config_of, config_matches) are those of the robot's dialect, in controller joint values."""
+    q = SPEC.from_controller(np.radians([10, 20, 30, 190, 40, -20]))
+    b = branch_of(SPEC, q)
+    assert POST.config_of(SPEC, q, b)[3:] == (1, 0, 0)  # J4, J5, J6
+    assert POST.configuration(SPEC, q, b)["config"].endswith(", 1, 0, 0")
+    monkeypatch.setitem(DIALECTS, SPEC.dialect, dataclasses.replace(DIALECTS[SPEC.dialect], turn_joints=(0, 3, 5)))
+    assert POST.config_of(SPEC, q, b)[3:] == (0, 1, 0)  # J1, J4, J6
+    assert POST.config_matches(SPEC, q, b, POST.config_of(SPEC, q, b))
+    assert not POST.config_matches(SPEC, q, b, (*POST.config_of(SPEC, q, b)[:3], 1, 0, 0))
+    with pytest.raises(CodegenError, match="unknown Fanuc controller 'R-99'"):
+        POST.config_of(dataclasses.replace(SPEC, dialect="R-99"), q, b)
+
+
+def test_the_config_written_is_the_one_read():
+    """The post writes config_of as text; the reader hands the text back as config_of."""
+    from olpsim.codegen.ls.reader import config_text, config_value
+
+    for c in [(0, 0, 0, 0, 0, 0), (1, 1, 1, -1, 0, 2), (1, 0, 1, 0, -2, 1)]:
+        assert config_value(config_text(c)) == c
+    q = SPEC.from_controller(np.radians([0, 10, 0, 0, -30, 0]))
+    assert config_text(POST.config_of(SPEC, q, branch_of(SPEC, q))) == "N U T, 0, 0, 0"

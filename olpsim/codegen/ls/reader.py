@@ -239,8 +239,13 @@ def read_ls(text: str, file: str = "PROG.LS", max_steps: int | None = None) -> P
         m = re.fullmatch(r"C\s+(\S+)\s+:?\s*(\S+)\s+(.+)", s)
         if m:
             via, end = target(m.group(1), i), target(m.group(2), i)
-            if via.pose is None or end.pose is None or via.uf != end.uf:
-                raise err(i, "C between Cartesian positions of one frame is what olpsim reads")
+            for ref, p in ((m.group(1), via), (m.group(2), end)):
+                if p.pose is None:
+                    raise err(i, f"C through {ref}, joint values (line {p.line}): a circle is read through "
+                                 "Cartesian positions")
+            if via.uf != end.uf:
+                raise err(i, f"C through {m.group(1)} in UF {via.uf} to {m.group(2)} in UF {end.uf}: one C move "
+                             "is in one user frame")
             steps.append(Move(at, "MoveC", target=end.pose, via=via.pose, frame=frame_name(end.uf),
                               tool=tool_name(end.ut), **speed(m.group(3), i, False)))
             continue

@@ -248,3 +248,18 @@ def test_the_config_written_is_the_one_read():
         assert config_value(config_text(c)) == c
     q = SPEC.from_controller(np.radians([0, 10, 0, 0, -30, 0]))
     assert config_text(POST.config_of(SPEC, q, branch_of(SPEC, q))) == "N U T, 0, 0, 0"
+
+
+def test_the_golden_program_verifies_on_its_cell_naming_its_lines():
+    """What emit wrote passes verify --program against its own cell (issue 29 item 1), every move
+    row on a J, L, C or WAIT line of the file."""
+    import re
+
+    from olpsim import pipeline
+
+    golden = ROOT / "tests" / "golden" / "LRMATE.LS"
+    report = pipeline.verify_program(load_cell(CELL), golden, replay=False)
+    assert report.ok, report.text()
+    lines = golden.read_text(encoding="ascii").splitlines()
+    assert report.moves and all(re.match(r"\s*\d+:(J P|L P|C P|  WAIT )", lines[int(m.line.split(":")[1]) - 1])
+                                for m in report.moves)

@@ -149,3 +149,8 @@ def test_a_long_program_reads_up_to_max_steps():
     assert len(read_ls(text, "SHOPLS.LS", max_steps=5000).moves) == 1 + 2 * 400
     with pytest.raises(ProgramReadError, match="more than 1000 steps"):
         read_ls(text, "SHOPLS.LS", max_steps=1000)
+
+
+def test_a_circle_through_joint_values_is_named():
+    text = LS.replace("    :  P[4] 100mm/sec FINE", "    :  P[1] 100mm/sec FINE", 1)
+    _refused(text, r"^SHOPLS\.LS:14: C through P\[1\], joint values \(line 20\)")

@@ -13,7 +13,7 @@ from _roundtrip import ROOT, Edit, apply, check_edit, emitted
 
 from olpsim import conventions as cv
 from olpsim import pipeline
-from olpsim.codegen.model import Dwell, SetOut
+from olpsim.codegen.model import Dwell, SetOut, WaitIn
 from olpsim.errors import InputError
 from olpsim.program import ProgramReadError, read_program
 
@@ -144,3 +144,29 @@ def test_a_speed_a_tp_move_cannot_state_is_refused_at_cell_toml(old, new, key, t
     toml.write_text(toml.read_text().replace(old, new, 1))
     with pytest.raises(InputError, match=rf"motion\.{key}.*a Fanuc"):
         pipeline.read(cell_dir)
+
+
+@pytest.fixture(scope="module")
+def wait_di_cell(tmp_path_factory) -> str:
+    """lrmate_cell whose grasp also waits for input 3 to go off (the example has no WAIT DI)."""
+    cell_dir = tmp_path_factory.mktemp("ls") / CELL
+    shutil.copytree(ROOT / "examples" / CELL, cell_dir)
+    toml = cell_dir / "cell.toml"
+    toml.write_text(toml.read_text().replace("wait_s = 0.5\n", "wait_s = 0.5\nwait_di = 3\nwait_di_value = false\n", 1))
+    return str(cell_dir)
+
+
+WAIT_DI = [
+    Edit("input", ".LS", "WAIT DI[3]=OFF", "WAIT DI[4]=OFF", "signal",
+         lambda p: [s for s in p.steps if isinstance(s, WaitIn)][0].signal == 4),
+    Edit("input value", ".LS", "WAIT DI[3]=OFF", "WAIT DI[3]=ON", "value",
+         lambda p: [s for s in p.steps if isinstance(s, WaitIn)][0].value),
+    Edit("a wait less", ".LS", "  WAIT DI[3]=OFF ;", "  !WAIT DI[3]=OFF ;", "step"),
+]
+
+
+@pytest.mark.parametrize("edit", WAIT_DI, ids=[e.name for e in WAIT_DI])
+def test_an_edited_wait_for_an_input_is_a_difference(edit, wait_di_cell, tmp_path):
+    _, _, files = emitted(wait_di_cell)
+    assert "  WAIT DI[3]=OFF ;" in next(iter(files.values()))
+    check_edit(wait_di_cell, edit, tmp_path)

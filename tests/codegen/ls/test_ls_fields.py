@@ -13,6 +13,7 @@ from _roundtrip import ROOT, Edit, apply, check_edit, emitted
 
 from olpsim import conventions as cv
 from olpsim import pipeline
+from olpsim.codegen import CodegenError
 from olpsim.codegen.model import Dwell, SetOut, WaitIn
 from olpsim.errors import InputError
 from olpsim.program import ProgramReadError, read_program
@@ -170,3 +171,22 @@ def test_an_edited_wait_for_an_input_is_a_difference(edit, wait_di_cell, tmp_pat
     _, _, files = emitted(wait_di_cell)
     assert "  WAIT DI[3]=OFF ;" in next(iter(files.values()))
     check_edit(wait_di_cell, edit, tmp_path)
+
+
+@pytest.mark.parametrize(("line", "taken"), [('pl_mm = [1, 2, 3, 4, 5, 6, 7, 8]', False), ('max_positions = 5', True),
+                                             ('dialect = "R-30iA"', True)])
+def test_the_program_keys_a_fanuc_controller_takes(line, taken, tmp_path):
+    """[program] dialect and max_positions apply to the LS post; pl_mm (Motoman) is refused naming it."""
+    cell_dir = tmp_path / CELL
+    shutil.copytree(ROOT / "examples" / CELL, cell_dir)
+    toml = cell_dir / "cell.toml"
+    toml.write_text(toml.read_text().replace("[program]\n", f"[program]\n{line}\n", 1))
+    if taken:
+        cell = pipeline.read(cell_dir)
+        assert cell.config.given
+        if "max_positions" in line:  # the post holds the program to it
+            with pytest.raises(CodegenError, match=r"more than 5 positions in one program"):
+                pipeline.emit(pipeline.check(cell, replay=False), cell)
+        return
+    with pytest.raises(InputError, match=r"program\.pl_mm.*a ls controller has no pl_mm"):
+        pipeline.read(cell_dir)

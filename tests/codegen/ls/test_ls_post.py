@@ -1,4 +1,4 @@
-"""The Fanuc TP post (``ls``): structure, reader, round trip, limits, and CONFIG re-solving (docs/fanuc-ls.md)."""
+"""The Fanuc TP post (``ls``): structure, file rules, round trip, limits, and CONFIG re-solving (docs/fanuc-ls.md)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,9 @@ from olpsim.cli import main
 from olpsim.codegen import CodegenError, job_from_report, render
 from olpsim.codegen.ls import LsPost
 from olpsim.codegen.ls.dialects import DIALECTS, program_name
-from olpsim.codegen.ls.read import read_ls
+from olpsim.codegen.ls.files import check_ls
+from olpsim.codegen.ls.reader import read_ls
+from olpsim.codegen.model import Dwell, SetOut
 from olpsim.codegen.registry import post_for
 from olpsim.errors import InputError
 from olpsim.ik import solve
@@ -27,7 +29,7 @@ from olpsim.scene import load_cell
 
 from _robots import OPW_LS
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 CELL = ROOT / "examples" / "lrmate_cell"
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}
 
@@ -60,12 +62,11 @@ def test_structure_line_numbers_and_positions(emitted):
     sections = [s for s in lines if s.startswith("/")]
     assert sections == ["/PROG  LRMATE", "/ATTR", "/MN", "/POS", "/END"]
     assert "DEFAULT_GROUP\t= 1,*,*,*,*;" in lines
-    prog = read_ls(text)
-    numbers = [s.number for s in prog.statements]
-    assert numbers == list(range(1, len(numbers) + 1)) and int(prog.attrs["LINE_COUNT"]) == len(numbers)
-    ops = [s.op for s in prog.statements if s.op != "COMMENT"]
-    assert ops[:2] == ["UFRAME", "UTOOL"]
-    assert {"J", "L", "C", "DO", "WAIT", "RSET", "LBL", "RINC", "IFJMP"} <= set(ops)
+    assert check_ls("LRMATE.LS", text) == []
+    prog = read_ls(text, "LRMATE.LS")
+    assert {m.kind for m in prog.moves} == {"MoveAbsJ", "MoveJ", "MoveL", "MoveC"}
+    assert any(isinstance(s, SetOut) for s in prog.steps) and any(isinstance(s, Dwell) for s in prog.steps)
+    assert "  26:C P[3]    \r\n    :  P[4] 100mm/sec FINE     ;\r\n" in text  # the end point ends the statement
     assert post_for("ls").is_generated(text)
     assert "CONFIG turns J4 J5 J6" in text and "UF 1 = frame_table (World)" in text
 
@@ -77,33 +78,39 @@ def test_round_trip_is_clean_and_catches_changes(emitted):
     (name, text), = files.items()
     first_config = text.index("CONFIG : '") + len("CONFIG : '")
     bad = text[:first_config] + ("F" if text[first_config] == "N" else "N") + text[first_config + 1:]
-    assert any("CONFIG" in d for d in post.compare(job, {name: bad}))
+    assert "config" in [d.code for d in post.compare(job, {name: bad})]
     moved = text.replace("X =      300.000  mm", "X =      300.002  mm", 1)
-    assert moved != text and any("mm" in d for d in post.compare(job, {name: moved}))
+    assert moved != text and "target" in [d.code for d in post.compare(job, {name: moved})]
     cnt = text.replace("100mm/sec FINE", "100mm/sec CNT50", 1)
-    assert any("CNT50" in d for d in post.compare(job, {name: cnt}))
+    (d,) = post.compare(job, {name: cnt})
+    assert d.code == "unreadable" and "CNT50" in str(d.got)
 
 
 def test_home_is_written_in_controller_joint_values(emitted):
     job, _ = emitted
-    prog = read_ls(_text(emitted))
-    home = [p for p in prog.positions.values() if p.joints is not None]
-    assert home and all(np.allclose(p.joints, [0, 0, 0, 0, -90, 0]) for p in home)
+    prog = read_ls(_text(emitted), "LRMATE.LS")
+    home = [m for m in prog.moves if m.kind == "MoveAbsJ"]
+    assert len(home) == 2 and all(np.allclose(m.joints, np.radians([0, 0, 0, 0, -90, 0])) for m in home)
 
 
-@pytest.mark.parametrize("mutate, message", [
-    (lambda t: t.replace("  20:", "  21:", 1), "line number 21 where 20"),
-    (lambda t: t.replace("LINE_COUNT\t= ", "LINE_COUNT\t= 1", 1), "LINE_COUNT"),
-    (lambda t: t.replace("J P[2] ", "J P[99] ", 1), "P[99] is used but not defined"),
-    (lambda t: t.replace("P[3]{", "P[2]{", 1), "P[2] is defined twice"),
-    (lambda t: t.replace("/END", "", 1), "expected /END"),
-    (lambda t: t.replace("    :  P[", "    :  Q[", 1), "continuation"),
+@pytest.mark.parametrize("old, new, rule, message", [
+    ("  20:", "  21:", True, "line number 20"),
+    ("LINE_COUNT\t= ", "LINE_COUNT\t= 1", True, "LINE_COUNT = 49"),
+    ("/END", "", True, "/PROG /ATTR /MN /POS /END"),
+    ("/PROG  LRMATE", "/PROG  LRMATE2", True, "/PROG LRMATE"),
+    ("J P[2] ", "J P[99] ", False, "P[99] is not in /POS"),
+    ("P[3]{", "P[2]{", False, "P[2] twice"),
+    ("/END", "", False, "/END missing"),
+    ("    :  P[", "    :  Q[", False, "'Q[4]': a position P[n]"),
 ])
-def test_reader_rejects_broken_programs(emitted, mutate, message):
-    bad = mutate(_text(emitted))
+def test_broken_programs_are_named_by_the_file_rules_or_the_reader(emitted, old, new, rule, message):
+    bad = _text(emitted).replace(old, new, 1)
     assert bad != _text(emitted)
+    if rule:  # a header rule: the reader skips the header
+        assert [want for _, want, _ in check_ls("LRMATE.LS", bad)] == [message]
+        return
     with pytest.raises(InputError, match=message.replace("[", r"\[").replace("]", r"\]")):
-        read_ls(bad)
+        read_ls(bad, "LRMATE.LS")
 
 
 def test_too_many_positions_or_lines_is_refused(emitted):
@@ -216,3 +223,43 @@ def test_config_letters_follow_the_geometry():
     sols = {_config(s.joints).split(",")[0]: s.joints for s in solve(SPEC, KIN.fk(front))}
     assert {"N U T", "N D T"} <= set(sols)
     assert np.cos(sols["N D T"][1]) < np.cos(sols["N U T"][1])
+
+
+def test_the_dialect_is_the_one_table_of_the_config_turns(monkeypatch):
+    """The CONFIG turn numbers the post writes, its read-back compares and verify --program matches
+    (config_of, config_matches) are those of the robot's dialect, in controller joint values."""
+    q = SPEC.from_controller(np.radians([10, 20, 30, 190, 40, -20]))
+    b = branch_of(SPEC, q)
+    assert POST.config_of(SPEC, q, b)[3:] == (1, 0, 0)  # J4, J5, J6
+    assert POST.configuration(SPEC, q, b)["config"].endswith(", 1, 0, 0")
+    monkeypatch.setitem(DIALECTS, SPEC.dialect, dataclasses.replace(DIALECTS[SPEC.dialect], turn_joints=(0, 3, 5)))
+    assert POST.config_of(SPEC, q, b)[3:] == (0, 1, 0)  # J1, J4, J6
+    assert POST.config_matches(SPEC, q, b, POST.config_of(SPEC, q, b))
+    assert not POST.config_matches(SPEC, q, b, (*POST.config_of(SPEC, q, b)[:3], 1, 0, 0))
+    with pytest.raises(CodegenError, match="unknown Fanuc controller 'R-99'"):
+        POST.config_of(dataclasses.replace(SPEC, dialect="R-99"), q, b)
+
+
+def test_the_config_written_is_the_one_read():
+    """The post writes config_of as text; the reader hands the text back as config_of."""
+    from olpsim.codegen.ls.reader import config_text, config_value
+
+    for c in [(0, 0, 0, 0, 0, 0), (1, 1, 1, -1, 0, 2), (1, 0, 1, 0, -2, 1)]:
+        assert config_value(config_text(c)) == c
+    q = SPEC.from_controller(np.radians([0, 10, 0, 0, -30, 0]))
+    assert config_text(POST.config_of(SPEC, q, branch_of(SPEC, q))) == "N U T, 0, 0, 0"
+
+
+def test_the_golden_program_verifies_on_its_cell_naming_its_lines():
+    """What emit wrote passes verify --program against its own cell (issue 29 item 1), every move
+    row on a J, L, C or WAIT line of the file."""
+    import re
+
+    from olpsim import pipeline
+
+    golden = ROOT / "tests" / "golden" / "LRMATE.LS"
+    report = pipeline.verify_program(load_cell(CELL), golden, replay=False)
+    assert report.ok, report.text()
+    lines = golden.read_text(encoding="ascii").splitlines()
+    assert report.moves and all(re.match(r"\s*\d+:(J P|L P|C P|  WAIT )", lines[int(m.line.split(":")[1]) - 1])
+                                for m in report.moves)

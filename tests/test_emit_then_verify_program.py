@@ -13,8 +13,9 @@ from olpsim import pipeline
 
 EXAMPLES = ["pick_place", "blend_corner", "fixture_calib", "obstacle_path", "hp6_pick", "kuka_pick", "lrmate_cell",
             "ur5e_cell"]
-#: kuka_pick's path runs a line into an arc after the joint move to its entry
-OTHER_ROBOTS = ["motoman_gp7", "motoman_mh5", "fanuc_lrmate200id", "ur5e"]
+#: kuka_pick's path runs a line into an arc after the joint move to its entry; per other language, an arm
+#: that reaches it (one arm a language: the languages are what is tested, not the arms)
+ARM_OF = {"inform": "motoman_gp7", "ls": "fanuc_lrmate200id", "urscript": "ur5e"}
 
 
 def _verify_written(example: str, robot: str | None, tmp_path: Path) -> None:
@@ -33,9 +34,9 @@ def test_an_emitted_example_verifies_as_a_program(example, tmp_path):
     _verify_written(example, None, tmp_path)
 
 
-@pytest.mark.parametrize("robot", OTHER_ROBOTS)
-def test_an_arc_after_a_joint_move_verifies_as_a_program_on_every_language(robot, tmp_path):
-    _verify_written("kuka_pick", robot, tmp_path)
+@pytest.mark.parametrize("language", sorted(ARM_OF))
+def test_an_arc_after_a_joint_move_verifies_as_a_program_on_every_language(language, tmp_path):
+    _verify_written("kuka_pick", ARM_OF[language], tmp_path)
 
 
 def test_a_linear_move_to_where_the_robot_stands_is_no_motion():

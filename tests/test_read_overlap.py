@@ -117,8 +117,9 @@ def test_the_command_keeps_blas_single_threaded_unless_told():
     """An OpenBLAS thread pool makes glibc's malloc take its locked path, also in the reader's child
     (OCCT's transfer ran 14 % slower): the `olpsim` command asks for one BLAS thread before numpy
     loads, unless the user set a thread count; main() used as a library leaves the environment alone."""
-    code = ("import os, sys, runpy\nsys.argv = ['olpsim', 'fk', 'abb_irb120', '0', '0', '0', '0', '30', '0']\n"
-            "try:\n    runpy.run_module('olpsim', run_name='__main__')\nexcept SystemExit:\n    pass\n"
+    # the command's run without its end (console() ends the process: olpsim/cli/_exit.py)
+    code = ("import os, sys\nsys.argv = ['olpsim', 'fk', 'abb_irb120', '0', '0', '0', '0', '30', '0']\n"
+            "from olpsim.cli import run_command\nrun_command()\n"
             "import numpy\nprint(len(os.listdir('/proc/self/task')), os.environ.get('OPENBLAS_NUM_THREADS'))\n")
     env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS",
                                                              "OMP_NUM_THREADS")}

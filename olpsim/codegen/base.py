@@ -93,6 +93,8 @@ class PostProcessor(abc.ABC):
     #: The smallest dwell or time-out other than 0 s the language states (s): a shorter one would
     #: be written as none (:meth:`check_cell` refuses it); 0: any.
     wait_resolution_s: float = 0.0
+    #: Why (the language's own words for it, for the message refusing a shorter dwell).
+    wait_resolution_why: str = ""
     #: The reader hands on a linear move to a circle's start before each circular move (INFORM's
     #: three MOVC points): the read-back passes over it where the robot already stands there.
     arc_start_moves: bool = False
@@ -212,9 +214,9 @@ class PostProcessor(abc.ABC):
         res = self.wait_resolution_s
         for op in config.operations:
             if 0.0 < op.wait_s < res:
+                why = self.wait_resolution_why or f"a {self.language} program states {res:g} s at the finest"
                 raise InputError(f"{config.key(f'operations.{op.letter}.wait_s')}: {op.wait_s:g} s would be written "
-                                 f"as no wait at all (a {self.language} program states {res:g} s at the finest); "
-                                 f"give 0 or at least {res:g}")
+                                 f"as no wait at all ({why}); give 0 or at least {res:g}")
 
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel | None:
         """What this controller can state of a zone (:class:`olpsim.plan.blend.ZoneModel`), for the

@@ -87,7 +87,7 @@ def test_operations_and_per_step_motion():
     ("[tool]\nxyz_mm = [0, 0]", "tool.xyz_mm: expected 3 finite numbers"),
     ("[tool]\nrpy_deg = [0, 0, 0]\nquat_wxyz = [1, 0, 0, 0]", "[tool]: give rpy_deg or quat_wxyz, not both"),
     ("[tool]\nquat_wxyz = [0, 0, 0, 0]", "tool.quat_wxyz: the quaternion is zero"),
-    ("[tool]\nmass_kg = -1", "tool.mass_kg: must be greater than 0"),  # RAPID's tooldata needs a mass
+    ("[tool]\nmass_kg = -1", "tool.mass_kg: must be at least 0"),  # a RAPID cell's 0 kg: RapidPost.check_cell
     ("[tool]\nname = \"my tool\"", "tool.name: 'my tool' must start with a letter"),
     ("[verify]\nclearance_mm = -1", "verify.clearance_mm: must be at least 0"),
     ("[verify]\ntracking_mm = 0", "verify.tracking_mm: must be greater than 0"),

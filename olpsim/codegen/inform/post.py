@@ -104,6 +104,7 @@ class InformPost(PostProcessor):
     extension = ".JBI"
     reads = (".jbi",)
     wait_resolution_s = 0.01  # TIMER T= and WAIT ... T= are written with 2 decimals
+    wait_resolution_why = "INFORM's TIMER T= is written with 2 decimals"
     arc_start_moves = True  # a MOVC triple starts on the current point: the reader hands on a MoveL to it
     cell_keys = frozenset({"pl_mm", "dialect", "max_positions"})
 

@@ -93,6 +93,7 @@ class KrlPost(PostProcessor):
     extension = ".src"
     reads = (".src", ".dat")
     wait_resolution_s = 0.001  # WAIT SEC is written with 3 decimals
+    wait_resolution_why = "KRL's WAIT SEC is written with 3 decimals"
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:

@@ -82,6 +82,7 @@ class LsPost(PostProcessor):
     extension = ".LS"
     reads = (".ls",)
     wait_resolution_s = 0.01  # WAIT t(sec) is written with 2 decimals
+    wait_resolution_why = "TP's WAIT t(sec) is written with 2 decimals"
     #: cell.toml [program] dialect names the controller (:mod:`.dialects`); max_positions lowers its P[] limit.
     cell_keys = frozenset({"dialect", "max_positions"})
 

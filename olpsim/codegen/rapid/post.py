@@ -124,6 +124,7 @@ class RapidPost(PostProcessor):
     extension = ".mod"
     reads = (".mod", ".modx", ".prg")
     wait_resolution_s = 0.001  # WaitTime and \\MaxTime are written with 3 decimals
+    wait_resolution_why = "RAPID's WaitTime resolves 0.001 s"
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name: str, spec: RobotSpec) -> list[str]:
@@ -148,7 +149,8 @@ class RapidPost(PostProcessor):
     def check_cell(self, config: CellConfig) -> None:
         super().check_cell(config)
         if config.tool.mass_kg <= 0:
-            raise InputError(f"{config.key('tool.mass_kg')}: RAPID's tooldata needs a load mass above 0 kg")
+            raise InputError(f"{config.key('tool.mass_kg')}: must be greater than 0: RAPID's tooldata needs a load "
+                             "mass")
 
     # -- the reader and what the module states ----------------------------------------
     def read_program(self, files: Mapping[str, str], options: ReadOptions = DEFAULT_READ) -> ProgramFile:

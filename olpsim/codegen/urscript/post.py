@@ -108,6 +108,7 @@ class UrScriptPost(PostProcessor):
     extension = ".script"
     reads = (".script",)
     wait_resolution_s = 0.001  # sleep(t) is written with 3 decimals
+    wait_resolution_why = "URScript's sleep(t) is written with 3 decimals"
 
     # -- the controller -------------------------------------------------------------
     def file_names(self, program_name_: str, spec: RobotSpec) -> list[str]:

@@ -48,7 +48,8 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass, field, replace
 
-__all__ = ["CODES", "Cause", "Finding", "Kind", "describe", "line", "say_body", "to_json", "where"]
+__all__ = ["CODES", "NOTE_CODES", "Cause", "Finding", "Kind", "Note", "describe", "line", "say_body", "to_json",
+           "where"]
 
 
 class Kind(str, enum.Enum):
@@ -102,6 +103,58 @@ CODES: dict[str, tuple[tuple[Kind, ...], tuple[str, ...]]] = {
     "path_deviation": ((Kind.PATH_DEVIATION,), ("deviation_mm", "tolerance_mm")),
     "stated_configuration": ((Kind.UNREACHABLE, Kind.CONFIG_FLIP), ("stated", "arrives", "other_solutions")),
 }
+
+
+#: What a note can be about (:class:`Note`), with where it comes from: tools and tests act on the
+#: code, never on a note's wording.
+NOTE_CODES = {
+    # scene: what the CAD file holds and how the naming rules read it
+    "not_a_rule_name": "a name that looks like a rule name but is none",
+    "no_geometry": "a named component with no solid or vertex takes its placement",
+    "part_by_name": "a component is a workpiece by its part_ name, though no operation grasps",
+    # plan
+    "no_orientation": "a path no tool model lies on keeps the previous orientation",
+    "native_spline": "a path asked to run as the controller's spline runs as blended points",
+    "zone_changed": "corners whose zone the controller could not state were clipped or rounded",
+    "calibrated": "a frame or the robot is where cell.toml's measured pose puts it",
+    # verify
+    "grasp": "a grasp or release that does not do what its operation says",
+    "replay": "the MuJoCo replay did not run",
+    # the robot and its controller
+    "user_robot": "a robot from the user folder: its joint zeros and directions are its URDF's",
+    "controller": "what the controller may do otherwise than verified (its post's remark)",
+    # existing programs (verify --program)
+    "program_tool": "the tool a program names or states, as verified",
+    "program_frame": "a frame a program states, as verified",
+    "program_speed": "a speed a program states, as verified",
+    "program_start": "what is assumed of where the robot stands when a program starts",
+    "not_modelled": "a program statement that is read and not modelled",
+    "assumed": "how a statement is verified whose outcome the controller decides",
+    # drivers
+    "repair": "what repair found to do",
+    "preview": "what the preview could not make",
+}
+
+
+@dataclass(frozen=True)
+class Note:
+    """A remark of a report, a cell or a program, not a failure, as data: ``code`` (a key of
+    :data:`NOTE_CODES`) says what it is about, ``where`` the CAD component or the program's
+    file:line it is about ("" when none), ``text`` the sentence shown. ``str(note)`` is its text."""
+
+    code: str
+    text: str
+    where: str = ""
+
+    def __post_init__(self):
+        if self.code not in NOTE_CODES:
+            raise ValueError(f"note code {self.code!r} is none of NOTE_CODES")
+
+    def __str__(self) -> str:
+        return self.text
+
+    def as_dict(self) -> dict:
+        return {"code": self.code, "where": self.where, "text": self.text}
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from .codegen.base import PostProcessor
     from .codegen.roundtrip import Difference
+    from .findings import Note
     from .ik.program import SolvedProgram
     from .ik.select import Pin
     from .plan.ir import Program
@@ -125,15 +126,18 @@ def solve(program: Program, spec: RobotSpec, *, kin: Kinematics | None = None, p
     return replace(solved, notes=solved.notes + notes) if notes else solved
 
 
-def _imported_note(spec: RobotSpec) -> tuple[str, ...]:
+def _imported_note(spec: RobotSpec) -> tuple[Note, ...]:
     """A robot from the user folder (``olpsim robots import``): its joint directions and zeros are its
     URDF's, which no check here compares with the controller's (docs/robots_import.md)."""
     from .robot.spec import user_robot_names
 
     if spec.name not in user_robot_names():
         return ()
-    return (f"{spec.name} is a user robot (olpsim robots import): its joint directions and zeros are its URDF's; "
-            "jog each axis and compare with the pendant before running this program (docs/robots_import.md)",)
+    from .findings import Note
+
+    return (Note("user_robot", f"{spec.name} is a user robot (olpsim robots import): its joint directions and zeros "
+                 "are its URDF's; jog each axis and compare with the pendant before running this program "
+                 "(docs/robots_import.md)", spec.name),)
 
 
 def verify(solved: SolvedProgram, cell: Cell, spec: RobotSpec | None = None, *, replay: bool | None = None,

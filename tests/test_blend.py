@@ -70,8 +70,8 @@ def test_a_zone_is_clipped_to_half_of_the_shorter_neighbouring_move():
     cell = replace(cell, config=replace(cell.config, motion=replace(cell.config.motion, zone_mm=200.0)))
     r = verify(cell, replay=False)
     assert r.ok, [line(f) for f in r.findings]
-    note = next(n for n in r.notes if "clipped to half of the shorter neighbouring move" in n)
-    assert "step_2 (MoveL, target): 200.0 -> 75.0 mm" in note
+    note = next(n for n in r.notes if n.code == "zone_changed")
+    assert "step_2 (MoveL, target): 200.0 -> 75.0 mm" in note.text
     zones = {m.number: m.instruction.zone for m in r.solved.motions}
     assert abs(zones[3].radius - 0.075) < 1e-12
     (text,) = render(job_from_report(r, cell)).values()
@@ -101,14 +101,14 @@ def test_inform_writes_pl_from_the_zone_or_says_why_it_cannot(tmp_path):
     cell = _mh5_corner(tmp_path / "a")
     r = verify(cell, replay=False)
     assert r.ok, [line(f) for f in r.findings]
-    assert any("PL=0: the position levels' distances are not known" in n for n in r.notes)
+    assert any(n.code == "zone_changed" and "PL=0" in n.text for n in r.notes)
     assert all(m.instruction.zone.fine for m in r.solved.motions)  # verified as it is written: fine
     (text,) = render(job_from_report(r, cell)).values()
     assert set(re.findall(r"PL=\d", text)) == {"PL=0"}
     cell = _mh5_corner(tmp_path / "b", "pl_mm = [12.5, 25, 40, 100, 150, 200, 250, 300]")
     r = verify(cell, replay=False)
     assert r.ok, [line(f) for f in r.findings]
-    assert any("rounded down" in n and "50.0 -> 40.0 mm" in n for n in r.notes)
+    assert any(n.code == "zone_changed" and "50.0 -> 40.0 mm" in n.text for n in r.notes)
     assert r.solved.corners and all(abs(c.radius - 0.040) < 1e-12 for c in r.solved.corners)
     (text,) = render(job_from_report(r, cell)).values()
     lines = [s for s in text.split("\r\n") if s.startswith("MOV")]
@@ -149,7 +149,7 @@ def test_zones_before_io_and_at_the_end_of_a_loop_are_fine():
            ir.Comment("x"), ir.MoveL("c", T[2], sp_, z)]
     out, notes = apply_zones(seq, sp.pose(None, [0.1, 0, 0.2]))
     assert out[0].zone.fine and not out[2].zone.fine and out[4].zone.fine
-    assert any("made fine" in n and "2 corner(s)" in n for n in notes)
+    assert any(n.code == "zone_changed" and "made fine" in n.text and "2 corner(s)" in n.text for n in notes)
 
 
 def test_a_move_that_takes_no_time_is_a_joint_speed_finding_at_any_speed(tmp_path):

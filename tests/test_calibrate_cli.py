@@ -360,7 +360,7 @@ def test_every_post_reads_the_measured_frame_from_the_plan(tmp_path):
     _measured(d, "frame_fixture", T)
     program = pipeline.plan(load_cell(d))
     _same(dict(program.frames)["frame_fixture"], T, mm=1e-6, deg=1e-6)
-    assert any("cell.toml [calibration.frame_fixture]" in n for n in program.notes)  # the report says so
+    assert any(n.code == "calibrated" and n.where == "frame_fixture" for n in program.notes)  # the report says so
     # the held targets are programmed in the frame as drawn: T_B_T did not change
     cad_program = pipeline.plan(cad)
     from olpsim.plan import ir

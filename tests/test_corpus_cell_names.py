@@ -198,10 +198,10 @@ def test_a_name_like_a_rule_name_is_read_as_written_with_a_note(name, meant, sol
         assert j["notes"] == []
     else:
         (note,) = j["notes"]
-        assert repr(name) in note and repr(meant) in note and "no rule name" in note
-        assert ("an obstacle" in note) == solid
+        assert note["code"] == "not_a_rule_name" and repr(meant) in note["text"]
+        assert ("an obstacle" in note["text"]) == solid
         rc, text, err = run(["inspect", str(d)], capsys)
-        assert rc == 0 and f"note: {note}" in text.splitlines()
+        assert rc == 0 and f"note: {note['text']}" in text.splitlines()
 
 
 def test_the_note_is_in_the_report(tmp_path, capsys, monkeypatch):
@@ -211,7 +211,7 @@ def test_the_note_is_in_the_report(tmp_path, capsys, monkeypatch):
     rc, stdout, err = emit(d, out, capsys)
     assert rc == 0, err
     notes = json.loads((out / "report.json").read_text())["notes"]
-    assert notes and "'step 3' is no rule name" in notes[0] and "'step_3'" in notes[0]
+    assert notes and notes[0]["code"] == "not_a_rule_name" and "'step_3'" in notes[0]["text"]
     assert (out / "OLPSIM.mod").is_file()  # an obstacle of that name is no error
     rc, text, err = run(["verify", str(d), "--no-replay"], capsys)
     assert rc == 0 and "note: " in text and "'step 3' is no rule name" in text

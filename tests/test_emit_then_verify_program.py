@@ -82,4 +82,4 @@ def test_a_program_that_starts_with_a_linear_move_is_timed_from_home(tmp_path):
     assert again.ok, again.text()
     first = again.moves[0]
     assert first.line.endswith(":34") and first.t1 - first.t0 > 0.5  # from home, at 150 mm/s
-    assert any("starts with a MoveL" in str(n) and "home" in str(n) for n in again.notes)
+    assert [(n.code, n.where) for n in again.notes if n.code == "program_start"] == [("program_start", f"{name}:34")]

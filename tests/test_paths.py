@@ -72,7 +72,7 @@ def test_inform_blends_a_path_with_the_controllers_position_levels(tmp_path):
     assert r.paths[0].deviation <= cell.config.path.chord_tol_mm / 1000.0
     # without the levels the job stops at every point, and the report says why
     plain = check(_spline_cell(tmp_path / "b", "motoman_mh5"), replay=False)
-    assert plain.ok and any("PL=0: the position levels' distances are not known" in n for n in plain.notes)
+    assert plain.ok and any(n.code == "zone_changed" and "PL=0" in n.text for n in plain.notes)
 
 
 def test_a_path_farther_from_its_curve_than_the_tolerance_is_a_finding(tmp_path):

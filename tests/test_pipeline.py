@@ -124,7 +124,8 @@ def test_a_replay_that_cannot_run_is_said_so_not_dropped(monkeypatch):
     monkeypatch.setitem(sys.modules, "olpsim.verify.replay", None)  # import olpsim.verify.replay fails
     r = pipeline.check(cell, replay=True)
     assert r.ok  # the checks stand on their own
-    (note,) = [n for n in r.notes if n.startswith("MuJoCo replay not run: MuJoCo cannot be imported")]
+    (note,) = [n for n in r.notes if n.code == "replay"]
+    assert "MuJoCo cannot be imported" in note.text
     assert f"note: {note}" in r.text()
     assert _report_json(r)["replay"]["ran"] is False and "cannot be imported" in _report_json(r)["replay"]["reason"]
     monkeypatch.undo()
@@ -136,7 +137,8 @@ def test_a_replay_that_cannot_run_is_said_so_not_dropped(monkeypatch):
 
     monkeypatch.setattr(replay_module, "replay", broken)
     r = pipeline.check(cell, replay=True)
-    assert "MuJoCo replay not run: the replay failed (RuntimeError: the model would not compile)" in r.notes
+    assert [n.text for n in r.notes if n.code == "replay"] == [
+        "MuJoCo replay not run: the replay failed (RuntimeError: the model would not compile)"]
     assert r.to_json()["replay"] == {"ran": False,
                                      "reason": "the replay failed (RuntimeError: the model would not compile)"}
 
@@ -159,7 +161,7 @@ def test_cell_toml_decides_the_replay_and_the_flag_overrides_it(tmp_path, monkey
     cell = pipeline.read(tmp_path)
     assert cell.config.verify.replay is False
     r = pipeline.check(cell)  # None: as cell.toml says
-    assert not ran and r.replay is None and not [n for n in r.notes if "MuJoCo" in n]
+    assert not ran and r.replay is None and not [n for n in r.notes if n.code == "replay"]
     pipeline.check(cell, replay=True)  # the caller (a flag) wins
     assert ran == [1]
     assert pipeline.read(src).config.verify.replay is True  # the default

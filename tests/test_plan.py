@@ -200,7 +200,7 @@ def test_path_without_tool_model_holds_orientation_and_notes_it(tmp_path):
         w.add("path_2", w.part("p2", line((350, -150, 200), (350, 100, 200))))
 
     prog = build_program(write_cell(tmp_path, build))
-    assert any("path_2" in n and "held" in n for n in prog.notes)
+    assert any(n.code == "no_orientation" and n.where == "path_2" for n in prog.notes)
     for m in (m for m in motions(prog) if m.source == "path_2"):
         assert sp.angle_between(m.target.T_B_T[:3, :3], DOWN @ sp.rot_z(0.3)) < 1e-9
 

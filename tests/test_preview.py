@@ -101,7 +101,7 @@ def test_mp4_when_ffmpeg_is_installed_else_a_note(wall):
         assert head[4:8] == b"ftyp"
     else:
         assert doc["mp4"] is None and not (out / "preview.mp4").exists()
-        assert any("ffmpeg" in n for n in doc["notes"])
+        assert any(n["code"] == "preview" and "ffmpeg" in n["text"] for n in doc["notes"])
 
 
 def test_no_display_backend_is_exit_2_with_what_to_install(tmp_path):

@@ -65,7 +65,7 @@ def test_carried_part_cell_passes_with_a_bare_tool(tmp_path, reports):
     shutil.copy(ROOT / "examples" / "faults" / "carried_part" / "cell.toml", tmp_path / "cell.toml")
     r = check(load_cell(tmp_path / "cell.step"), replay=False)
     assert r.ok, [line(f) for f in r.findings]
-    assert any("finds no part" in n for n in r.notes)
+    assert any(n.code == "grasp" and "finds no part" in n.text for n in r.notes)
     hit = reports["carried_part"].findings[0]
     assert hit.bodies == ("obstacle/wall", "part/part_bar")
 

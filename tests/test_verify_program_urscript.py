@@ -151,14 +151,13 @@ def test_a_hand_written_program_reads_and_verifies(cell, tmp_path):
     assert prog.moves[1].target.T_B_T[2, 3] == pytest.approx(0.07)
     assert prog.moves[2].target.name == "pick" and prog.moves[2].target.declared.line == 6
     assert prog.moves[-1].joint_speed == pytest.approx(np.radians(54))
-    assert not any("accelerations" in n for n in prog.notes)  # a = 5 v: d2r(54) is 0.3 pi
+    assert not [n for n in prog.notes if n.code == "not_modelled"]  # a = 5 v: d2r(54) is 0.3 pi
     other = read_urscript("def u():\n  movej(home_q, a=1.0, v=0.5)\nend\n".replace("home_q", HOME), "u.script")
-    assert other.notes == ("u.script:2: movej a=1: verify times every move on its own profile (full speed in "
-                           "0.2 s, a = 5 v); the program's accelerations are not modelled",)
+    assert [(n.code, n.where) for n in other.notes] == [("not_modelled", "u.script:2")]
     assert [(w.signal, w.value) for w in prog.steps if isinstance(w, WaitIn)] == [(2, True)]
     report = pipeline.verify_program(cell, _write(tmp_path, HAND, "hand.script"), replay=False)
     assert report.ok, report.text()
-    assert any("hand.script:11: movej to a pose" in n for n in report.notes)
+    assert any(n.where == "hand.script:11" and "movej to a pose" in n.text for n in report.notes)
     # movej(pose) is solved nearest the previous joints: the golden's verified approach joints
     spec = robot_for(cell.config)
     built = build(prog, cell, spec)
@@ -230,10 +229,10 @@ def test_the_tcp_is_set_tcps_or_else_cell_tomls(cell):
     tcp = "set_tcp(p[0.0000000, 0.0000000, 0.1100000, 0.0000000, 0.0000000, 0.0000000])"
     moved = build(read_urscript(TEXT.replace(tcp, tcp.replace("0.1100000", "0.1200000")), "u.script"), cell, spec)
     assert moved.program.tool[2, 3] == pytest.approx(0.12)  # the program's TCP is verified, and noted
-    assert any("u.script:7: the program's tooldata set_tcp (line 5) is 10.0 mm" in n for n in moved.notes)
+    assert any(n.code == "program_tool" and n.where == "u.script:7" and "10.0 mm" in n.text for n in moved.notes)
     none = build(read_urscript(TEXT.replace(tcp, "sync()"), "u.script"), cell, spec)
     assert none.program.tool[2, 3] == pytest.approx(0.11)
-    assert any("installation TCP is taken to be cell.toml's tool 'gripper'" in n for n in none.notes)
+    assert any(n.code == "program_tool" and "'gripper'" in n.text for n in none.notes)
     with pytest.raises(ProgramReadError, match=r"u.script:\d+: a second tool"):
         build(read_urscript(TEXT.replace("  # home\n  movej", "  set_tcp(p[0, 0, 0.2, 0, 0, 0])\n  # home\n  movej"),
                             "u.script"), cell, spec)

@@ -46,7 +46,7 @@ def cell_to_json(cell) -> dict:
         "obstacles": bodies(cell.obstacles),
         # components holding only curves or points that no rule name takes: only those were not read
         "ignored": [{"component": i.component, "curves": i.curves, "points": i.points} for i in cell.ignored],
-        "notes": list(cell.notes),
+        "notes": [n.as_dict() for n in cell.notes],
     }
     if cell.calibrated:  # cell.toml [calibration]: each measured pose beside the drawn one, in the robot base {R}
         out["calibration"] = [{"name": c.name, "cad": _pose(c.T_R_X_cad), "measured": _pose(c.T_R_X),

@@ -67,7 +67,7 @@ def to_json(result, written: str | None, final, spec=None) -> dict:
         "robot": result.before.robot, "seed": result.seed, "time_limit_s": result.time_limit_s,
         "written": written, "cycle_time_before_s": round(result.before.cycle_time_s, 3),
         "cycle_time_after_s": None if after is None or not result.ok else round(after.cycle_time_s, 3),
-        "moves": moves, "notes": list(result.notes),
+        "moves": moves, "notes": [n.as_dict() for n in result.notes],
         "findings_before": [f.kind.value + " " + f.source for f in result.before.findings],
         "findings_after": [] if after is None else [f.kind.value + " " + f.source for f in after.findings],
     }

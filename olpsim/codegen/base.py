@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import InputError
+from ..findings import Note
 from ..plan import ir
 from .errors import GENERATED_MARK, CodegenError
 from .model import DEFAULT_READ, FrameData, ProgramFile, ReadOptions, ToolData
@@ -222,9 +223,9 @@ class PostProcessor(abc.ABC):
         motion. ``pl_mm``: cell.toml ``[program] pl_mm`` (Motoman position levels)."""
         return None
 
-    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
-        """Controller-specific remarks for the verification report (not failures): what the
-        controller may do differently from what was verified. None by default."""
+    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[Note]:
+        """Controller-specific remarks for the verification report (not failures, code
+        "controller"): what the controller may do differently from what was verified. None by default."""
         return []
 
     #: The (CAD source, label) the last :meth:`note` commented on; a post resets it in ``begin``

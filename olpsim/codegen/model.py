@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..findings import Note
 
 __all__ = ["MAX_CALL_DEPTH", "MAX_NUMBER", "MAX_STEPS", "Dwell", "FrameData", "Move", "ProgramFile", "ProgramReadError",
            "DEFAULT_READ", "ReadOptions", "SetOut", "Step", "ToolData", "WaitIn", "Where"]
@@ -205,7 +206,7 @@ class ProgramFile:
     tools: tuple[ToolData, ...]
     frames: tuple[FrameData, ...]
     steps: tuple[Step, ...]
-    notes: tuple[str, ...] = field(default_factory=tuple)
+    notes: tuple[Note, ...] = field(default_factory=tuple)
 
     @property
     def moves(self) -> list[Move]:

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import spatial as sp
-from ..findings import Cause, Finding, Kind
+from ..findings import Cause, Finding, Kind, Note
 from ..plan import ir
 from .select import (
     MAX_JUMP_RAD,
@@ -85,7 +85,7 @@ class SolvedProgram:
     #: What the report should say about the solutions: the controller's post adds its notes
     #: (INFORM: positions whose RCONF does not single out the verified joints), see
     #: :func:`olpsim.pipeline.solve`.
-    notes: tuple[str, ...] = ()
+    notes: tuple[Note, ...] = ()
 
     @property
     def ok(self) -> bool:

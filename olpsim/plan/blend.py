@@ -31,6 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .. import spatial as sp
+from ..findings import Note
 from . import ir
 
 #: A corner whose radius comes out below this (m) is fine: nothing to blend.
@@ -84,7 +85,7 @@ def _round_down(r: float, levels: Sequence[float] | None) -> float:
 
 
 def apply_zones(seq: Sequence, start_T: np.ndarray, home_T: np.ndarray | None = None,
-                model: ZoneModel | None = None, frames_U: dict | None = None) -> tuple[list, list[str]]:
+                model: ZoneModel | None = None, frames_U: dict | None = None) -> tuple[list, list[Note]]:
     """The instructions ``seq`` (no loops inside) with every zone replaced by the radius the
     controller will run, and notes naming the corners whose zone was clipped or rounded.
 
@@ -146,7 +147,7 @@ def apply_zones(seq: Sequence, start_T: np.ndarray, home_T: np.ndarray | None = 
                          made_fine)):
         if items:
             more = f" (and {len(items) - 3} more)" if len(items) > 3 else ""
-            notes.append(f"zone {what} at {len(items)} corner(s): {'; '.join(items[:3])}{more}")
+            notes.append(Note("zone_changed", f"zone {what} at {len(items)} corner(s): {'; '.join(items[:3])}{more}"))
     return out, notes
 
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from .. import spatial as sp
 from ..errors import InputError
+from ..findings import Note
 from . import ir
 from .blend import ZoneModel, apply_zones, path_zones
 from .curves import SegmentCurve
@@ -92,7 +93,7 @@ class _Builder:
         # where the TCP is at home, in U: the start of the first path's nearest-end choice
         self.prev = self.T_U_R @ kin.fk(np.array(self.home)) @ self.T_F_T
         self.start = self.prev
-        self.notes: list[str] = []
+        self.notes: list[Note] = []
         self.body: list = []
         self.placed: set[str] = set()  # the vias put into the program
 
@@ -183,7 +184,8 @@ class _Builder:
         offsets = np.concatenate([[0.0], np.cumsum([c.length for c in curves])])
         stations = [(float(o.s), sp.matrix_to_quat(np.asarray(o.T_U_F)[:3, :3])) for o in p.orients]
         if not stations:
-            self.notes.append(f"{p.name}: no tool model lies on it; the orientation of the previous target is held")
+            self.notes.append(Note("no_orientation", f"{p.name}: no tool model lies on it; the orientation of the "
+                                   "previous target is held", p.name))
             stations = [(0.0, sp.matrix_to_quat((self.prev @ T_T_F)[:3, :3]))]
 
         def pose_at(s_global: float, point_U: np.ndarray) -> np.ndarray:
@@ -230,8 +232,8 @@ class _Builder:
             self.body[first:] = [replace(m, zone=ir.FINE) for m in moves]
             return
         if mode == "native":
-            self.notes.append(f"{p.name}: [path] motion = \"native\": no spline instruction of this controller "
-                              "is verified; the path runs blended")
+            self.notes.append(Note("native_spline", f"{p.name}: [path] motion = \"native\": no spline instruction "
+                                   "of this controller is verified; the path runs blended", p.name))
         tol = self.cfg.path.chord_tol_mm / 1000.0
         self.body[first:] = path_zones(moves, entry, tol, self.frames_U)
 
@@ -300,8 +302,8 @@ def build_program(cell: Cell, spec: RobotSpec | None = None, kin: Kinematics | N
     b.notes.extend(zone_notes)
     for c in cell.calibrated:  # the cell as built (docs/calibration.md): say so wherever the notes go
         what = "the robot's placement (the cell origin)" if c.name == "cell" else c.name
-        b.notes.append(f"{what}: the measured pose of cell.toml [calibration.{c.name}], {c.shift_mm:.3f} mm and "
-                       f"{c.turn_deg:.4f} deg from CAD")
+        b.notes.append(Note("calibrated", f"{what}: the measured pose of cell.toml [calibration.{c.name}], "
+                            f"{c.shift_mm:.3f} mm and {c.turn_deg:.4f} deg from CAD", c.name))
     return ir.Program(
         name=cfg.program_name,
         robot=spec.name,

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..findings import Note
+
 
 def ro(a) -> np.ndarray:
     a = np.array(a, dtype=float)
@@ -178,7 +180,7 @@ class Program:
     frames: tuple[tuple[str, np.ndarray], ...]  # (name, T_R_B), robot base R to calibration frame
     instructions: tuple
     home: tuple[float, ...]  # rad
-    notes: tuple[str, ...] = field(default_factory=tuple)
+    notes: tuple[Note, ...] = field(default_factory=tuple)
     #: ``cycles > 1``: the motion the controller runs in cycle 2 onwards from the end of the loop's
     #: body back to its first motion (that motion itself: same target, speed, number); cycle 1
     #: comes from home instead. None without a repeated loop.

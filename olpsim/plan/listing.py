@@ -55,7 +55,7 @@ def program_json(p: ir.Program) -> dict:
         "tool": cv.interface_from_pose(p.tool),
         "home_deg": [float(np.degrees(v)) for v in p.home],
         "instructions": [instruction_json(i) for i in p.instructions],
-        "notes": list(p.notes),
+        "notes": [n.as_dict() for n in p.notes],
     }
 
 

@@ -31,6 +31,7 @@ import numpy as np
 
 from .. import findings as fnd
 from ..errors import InputError
+from ..findings import Note
 from .gl import backend_in_use, import_mujoco, make_renderer
 
 if TYPE_CHECKING:
@@ -58,7 +59,7 @@ class PreviewResult:
     render_s: float = 0.0  # seconds spent in MuJoCo rendering
     backend: str = ""
     size: tuple[int, int] = (0, 0)
-    notes: list = field(default_factory=list)
+    notes: list[Note] = field(default_factory=list)
 
     @property
     def ms_per_frame(self) -> float:
@@ -69,7 +70,7 @@ class PreviewResult:
                 "keyframes": [{"caption": c, "file": p.name, "finding": a} for c, p, a in self.keyframes],
                 "animation": self.animation.name if self.animation else None,
                 "mp4": self.mp4.name if self.mp4 else None, "frames": self.frames, "rendered": self.rendered,
-                "ms_per_frame": round(self.ms_per_frame, 1), "notes": list(self.notes)}
+                "ms_per_frame": round(self.ms_per_frame, 1), "notes": [n.as_dict() for n in self.notes]}
 
 
 def default_frames(cycle_time: float) -> int:
@@ -347,7 +348,7 @@ def render_preview(cell, spec, report, out, *, width: int = 640, height: int = 4
     out = ensure_dir(out)
     res = PreviewResult(out=out, backend=backend_in_use(), size=(width, height))
     if traj is None or traj.n == 0:
-        res.notes.append("the program has no motion to preview")
+        res.notes.append(Note("preview", "the program has no motion to preview"))
         return res
     nframes = default_frames(traj.cycle_time) if frames is None else max(1, int(frames))
     motions = keyframe_moves(report) if keyframes else []
@@ -401,7 +402,7 @@ def render_preview(cell, spec, report, out, *, width: int = 640, height: int = 4
     else:
         if mp4.exists():  # an earlier run's: it would not show this program
             mp4.unlink()
-        res.notes.append("no MP4: ffmpeg is not installed (apt-get install ffmpeg) or failed; "
-                         "the GIF has the animation")
+        res.notes.append(Note("preview", "no MP4: ffmpeg is not installed (apt-get install ffmpeg) or failed; "
+                              "the GIF has the animation"))
     write_atomic(out / "preview.json", (json.dumps(res.to_json(), indent=2) + "\n").encode("utf-8"))
     return res

@@ -29,6 +29,7 @@ import numpy as np
 
 from .. import spatial as sp
 from ..codegen.model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, WaitIn, Where
+from ..findings import Note
 from ..plan import ir
 
 if TYPE_CHECKING:
@@ -47,7 +48,7 @@ class Built:
     lines: tuple[tuple[int, Where], ...]  # instruction number -> where in the file
     #: motion number -> (the configuration the program states, whether the controller checks it)
     stated: tuple[tuple[int, tuple[int, ...], bool], ...]
-    notes: tuple[str, ...] = ()
+    notes: tuple[Note, ...] = ()
 
     def where(self, n: int) -> Where | None:
         return dict(self.lines).get(n)
@@ -66,7 +67,7 @@ def _first_use(prog: ProgramFile, attr: str, name: str) -> Where | None:
     return next((m.at for m in prog.moves if getattr(m, attr) == name), None)
 
 
-def _tool(prog: ProgramFile, cell: Cell, notes: list[str]) -> np.ndarray:
+def _tool(prog: ProgramFile, cell: Cell, notes: list[Note]) -> np.ndarray:
     tcfg = cell.config.tool
     cell_T = np.asarray(tcfg.T_F_T)
     chosen: np.ndarray | None = None
@@ -81,14 +82,15 @@ def _tool(prog: ProgramFile, cell: Cell, notes: list[str]) -> np.ndarray:
             if numbered or name.lower() == tcfg.name.lower():
                 T = cell_T  # a tool by number (INFORM, TP, KRL's TOOL_DATA[n], UR's installation TCP): the cell's one
                 if numbered:
-                    notes.append(f"{at}: {name} is taken to be cell.toml's tool {tcfg.name!r}")
+                    notes.append(Note("program_tool", f"{at}: {name} is taken to be cell.toml's tool {tcfg.name!r}",
+                                      str(at)))
             else:
                 raise ProgramReadError(f"{at}: tool {name} is not declared in the program and is not cell.toml's tool "
                                        f"{tcfg.name!r}")
         elif _differs(T, cell_T):
             d = np.linalg.norm(T[:3, 3] - cell_T[:3, 3]) * 1000.0
-            notes.append(f"{at}: the program's tooldata {name} is {d:.1f} mm from cell.toml's [tool] TCP; the "
-                         "program's is verified")
+            notes.append(Note("program_tool", f"{at}: the program's tooldata {name} is {d:.1f} mm from cell.toml's "
+                              "[tool] TCP; the program's is verified", str(at)))
         if chosen is not None and _differs(chosen, T):
             raise ProgramReadError(f"{at}: a second tool ({name}) with another TCP: one tool per program is what "
                                    "olpsim verifies")
@@ -112,7 +114,7 @@ def _user_numbers(cell: Cell) -> dict[int, str]:
     return out
 
 
-def _frames(prog: ProgramFile, cell: Cell, spec: RobotSpec, notes: list[str]) -> dict[str, np.ndarray]:
+def _frames(prog: ProgramFile, cell: Cell, spec: RobotSpec, notes: list[Note]) -> dict[str, np.ndarray]:
     T_R_U = sp.inv(np.asarray(cell.T_U_M) @ np.asarray(spec.T_M_R))
     by_name = {f.name.lower(): T_R_U @ np.asarray(f.T_U_B) for f in cell.frames}
     users = _user_numbers(cell)
@@ -139,8 +141,8 @@ def _frames(prog: ProgramFile, cell: Cell, spec: RobotSpec, notes: list[str]) ->
             T = by_name[key]
         elif key in by_name and _differs(T, by_name[key]):
             d = np.linalg.norm(T[:3, 3] - by_name[key][:3, 3]) * 1000.0
-            notes.append(f"{at}: the program's {name} is {d:.1f} mm from the CAD's frame of that name; the "
-                         "program's is verified")
+            notes.append(Note("program_frame", f"{at}: the program's {name} is {d:.1f} mm from the CAD's frame of "
+                              "that name; the program's is verified", str(at)))
         out[name] = np.asarray(T)
     return out
 
@@ -154,7 +156,7 @@ def _source(m: Move) -> str:
     return f"{t.name} ({t.declared})" if t.declared is not None and t.declared != m.at else t.name
 
 
-def _leading_pct(m: Move, spec: RobotSpec, notes: list[str]) -> float:
+def _leading_pct(m: Move, spec: RobotSpec, notes: list[Note]) -> float:
     """The percent of each axis's maximum verify runs a joint move at whose leading axis the program
     gives in rad/s (URScript ``movej`` v=): ``100 v / min_j vmax_j`` (at most 100). Exactly the
     controller's where every axis has one maximum (UR5e); else at least as fast as the controller's
@@ -163,8 +165,8 @@ def _leading_pct(m: Move, spec: RobotSpec, notes: list[str]) -> float:
     vmin = float(np.asarray(spec.max_speed, dtype=float).min())
     pct = 100.0 * float(m.joint_speed) / vmin
     if pct > 100.0:
-        notes.append(f"{m.at}: v={m.joint_speed:g} rad/s is above the slowest axis's maximum "
-                     f"({vmin:g} rad/s): verified at 100 % of every axis's maximum")
+        notes.append(Note("program_speed", f"{m.at}: v={m.joint_speed:g} rad/s is above the slowest axis's maximum "
+                          f"({vmin:g} rad/s): verified at 100 % of every axis's maximum", str(m.at)))
         pct = 100.0
     return pct
 
@@ -180,7 +182,7 @@ def check_language(language: str, file: str, spec: RobotSpec) -> None:
 def build(prog: ProgramFile, cell: Cell, spec: RobotSpec) -> Built:
     """The IR of ``prog`` on ``cell`` for robot ``spec`` (see the module docstring)."""
     check_language(prog.language, prog.file, spec)
-    notes: list[str] = list(prog.notes)
+    notes: list[Note] = list(prog.notes)
     tool = _tool(prog, cell, notes)
     frames = _frames(prog, cell, spec, notes)
     cfg = cell.config
@@ -265,11 +267,12 @@ def build(prog: ProgramFile, cell: Cell, spec: RobotSpec) -> Built:
         raise ProgramReadError(f"{prog.file}: the program commands no motion: there is nothing to verify")
     first = prog.moves[0]
     if first.kind == "MoveJ":  # where the robot stands before the program starts is not in the program
-        notes.append(f"{first.at}: the program starts with a MoveJ: the robot is taken to stand at its target "
-                     "when the program starts")
+        notes.append(Note("program_start", f"{first.at}: the program starts with a MoveJ: the robot is taken to "
+                          "stand at its target when the program starts", str(first.at)))
     elif first.kind != "MoveAbsJ":
-        notes.append(f"{first.at}: the program starts with a {first.kind}: the robot is taken to start at "
-                     "cell.toml's home and to reach its target on that path, timed from there")
+        notes.append(Note("program_start", f"{first.at}: the program starts with a {first.kind}: the robot is taken "
+                          "to start at cell.toml's home and to reach its target on that path, timed from there",
+                          str(first.at)))
     home = tuple(float(v) for v in spec.from_controller(np.radians(np.asarray(cfg.motion.home_deg, float))))
     program = ir.Program(prog.name, spec.name, ir.ro(tool), tuple((k, ir.ro(v)) for k, v in frames.items()),
                          tuple(out), home, notes=tuple(notes))

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import spatial as sp
-from ..findings import Finding, Kind
+from ..findings import Finding, Kind, Note
 from ..scene.cell import via_order
 from ..scene.naming import via_name
 from .checker import JointChecker, Load
@@ -86,7 +86,7 @@ class RepairResult:
     seed: int
     time_limit_s: float
     cell: Cell | None = None  # the repaired cell (in memory), when ok
-    notes: tuple[str, ...] = field(default_factory=tuple)
+    notes: tuple[Note, ...] = field(default_factory=tuple)
 
     @property
     def vias(self) -> tuple[ViaPoint, ...]:
@@ -168,7 +168,7 @@ def repair(cell: Cell, spec: RobotSpec | None = None, *, time_limit: float = 10.
     before = pipeline.check(cell, spec, replay=False, kin=kin)
     if before.ok:
         return RepairResult(True, before, before, (), seed, time_limit, cell,
-                            ("the program passes: nothing to repair",))
+                            (Note("repair", "the program passes: nothing to repair"),))
     solved = before.solved
     assert solved is not None  # check() always solves
     motions = list(solved.motions)

@@ -257,7 +257,7 @@ def render_html(report, keyframes=None, animation=None, spec=None, title: str | 
                  f'<td class="num">{_num(m.t1 - m.t0)}</td></tr>')
     h.append("</table>")
     if report.notes:
-        h.append("<h2>Notes</h2><ul>" + "".join(f"<li>{escape(n)}</li>" for n in report.notes) + "</ul>")
+        h.append("<h2>Notes</h2><ul>" + "".join(f"<li>{escape(str(n))}</li>" for n in report.notes) + "</ul>")
     if report.replay:
         dis = report.replay.get("disagreements", [])
         if dis:

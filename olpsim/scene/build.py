@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import spatial as sp
 from ..errors import InputError
+from ..findings import Note
 from .calibrated import calibrated
 from .cell import Body, Cell, CellPath, Frame, Ignored, Orient, RobotBase, Step, Via, via_order
 from .config import CellConfig
@@ -77,7 +78,7 @@ class _Collector:
         self.obstacles: list[Body] = []
         self.markers: dict[int, list[Mesh]] = {}  # id(frame node) -> its marker meshes
         self.ignored: list[Ignored] = []
-        self.notes: list[str] = []  # names that look like a rule name but are none (step 1: an obstacle)
+        self.notes: list[Note] = []  # names that look like a rule name but are none (step 1: an obstacle)
 
     def _own_geometry(self, role: Role, node: Node) -> None:
         """Every descendant of a step_*, via_*, orient_*, path_*, robot_base, part_* or risk_* is its
@@ -99,8 +100,8 @@ class _Collector:
         meant = near_miss(name)
         if meant:
             what = "an obstacle" if any(not d.mesh.is_empty for d in node.walk()) else "nothing (it holds no solid)"
-            self.notes.append(f"{node.path}: {name!r} is no rule name, so it is read as {what}; a rule name is "
-                              f"written with an underscore, e.g. {meant!r}")
+            self.notes.append(Note("not_a_rule_name", f"{node.path}: {name!r} is no rule name, so it is read as "
+                                   f"{what}; a rule name is written with an underscore, e.g. {meant!r}", node.path))
 
     def visit(self, node: Node, parent_name: str, frame: tuple[Role, Node] | None = None,
               shown: tuple[str, ...] = ()) -> None:
@@ -173,25 +174,26 @@ def _holds_nothing(node: Node) -> bool:
     return all(d.mesh.is_empty and not d.edges and not len(d.vertices) for d in node.walk())
 
 
-def _reading_notes(by_kind: dict[str, list[tuple[Role, Node]]], cfg: CellConfig) -> list[str]:
+def _reading_notes(by_kind: dict[str, list[tuple[Role, Node]]], cfg: CellConfig) -> list[Note]:
     """What the rules did with a component that the reader should hear of (docs/cad-step.md §2): a tool
     model or robot_base without geometry (its placement is all there is), and a part_* in a cell
     that grasps nothing (the name may be its designer's, not a workpiece's)."""
     notes = []
     for role, node in by_kind["step"] + by_kind["via"] + by_kind["orient"]:
         if _holds_nothing(node):
-            notes.append(f"{node.path}: {role.name} holds no geometry (no solid, no vertex), so its flange pose is "
-                         "the component's origin and axes (its placement); draw a vertex where the tool meets the "
-                         "flange if that is elsewhere")
+            notes.append(Note("no_geometry", f"{node.path}: {role.name} holds no geometry (no solid, no vertex), so "
+                              "its flange pose is the component's origin and axes (its placement); draw a vertex "
+                              "where the tool meets the flange if that is elsewhere", node.path))
     for _, node in by_kind["robot_base"]:
         if _holds_nothing(node):
-            notes.append(f"{node.path}: robot_base holds no geometry, so the robot is mounted at the component's "
-                         "origin and axes (its placement), with no pedestal to check for collisions")
+            notes.append(Note("no_geometry", f"{node.path}: robot_base holds no geometry, so the robot is mounted "
+                              "at the component's origin and axes (its placement), with no pedestal to check for "
+                              "collisions", node.path))
     grasps = {op.letter for op in cfg.operations if op.kind == "grasp"}
     if not any(set(r.ops) & grasps for r, _ in by_kind["step"] + by_kind["path"]):
-        notes += [f"{node.path}: {role.name} is read as a workpiece by the naming rule part_<name> (what grasp "
-                  "operations pick up), though no step or path of the cell grasps; rename it if it is a fixed "
-                  "component" for role, node in by_kind["part"]]
+        notes += [Note("part_by_name", f"{node.path}: {role.name} is read as a workpiece by the naming rule "
+                       "part_<name> (what grasp operations pick up), though no step or path of the cell grasps; "
+                       "rename it if it is a fixed component", node.path) for role, node in by_kind["part"]]
     return notes
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..findings import Note
 from .config import CellConfig
 from .geometry import Mesh, Segment
 
@@ -203,7 +204,7 @@ class Cell:
     ignored: tuple[Ignored, ...] = ()  # curve/point-only components no rule name takes
     # what the reader should know of the names: a name like a rule name that is none ("step 1" is an
     # obstacle, not step_1); inspect prints them, and the report holds them among its notes
-    notes: tuple[str, ...] = ()
+    notes: tuple[Note, ...] = ()
     # the measured poses applied (cell.toml [calibration]); everything above is the cell as built
     calibrated: tuple[Calibrated, ...] = ()
     vias: tuple[Via, ...] = ()  # sorted by via_order

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from .. import findings as fnd
-from ..findings import Finding, Kind
+from ..findings import Finding, Kind, Note
 
 if TYPE_CHECKING:
     from ..ik.program import SolvedProgram
@@ -49,7 +49,7 @@ class Report:
     samples: int
     findings: tuple[Finding, ...]
     moves: tuple[MoveRow, ...]
-    notes: tuple[str, ...] = ()
+    notes: tuple[Note, ...] = ()
     replay: dict | None = None  # the MuJoCo replay's own JSON (None: not run)
     minimum_clearance_mm: float | None = None
     trajectory: Trajectory | None = field(default=None, repr=False, compare=False)  # for previews and plots
@@ -72,7 +72,7 @@ class Report:
             "paths": [{"name": p.name, "max_deviation_mm": round(p.deviation * 1000.0, 4),
                        "tolerance_mm": round(p.tolerance * 1000.0, 4), "t0_s": round(p.t0, 4),
                        "t1_s": round(p.t1, 4), "points": p.points, "stops": p.stops} for p in self.paths],
-            "notes": list(self.notes),
+            "notes": [n.as_dict() for n in self.notes],
             "replay": None if self.replay is None else {k: v for k, v in self.replay.items() if k not in MEASURED},
         }
 

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import spatial as sp
-from ..findings import Cause, Finding, Kind
+from ..findings import Cause, Finding, Kind, Note
 from . import geometry as g
 from .blend import Window, blend, envelope, envelope_trajectory, windows
 from .clearance import clearance_profile
@@ -115,7 +115,7 @@ def _group(mask: np.ndarray, ctx: _Ctx, key_extra, worst: np.ndarray):
 
 
 def attachments_for(cell: Cell, geo: CellGeometry, traj: Trajectory, T_U_F: np.ndarray, T_F_T: np.ndarray,
-                    tol: float) -> tuple[list[Attachment], list[str], dict[str, np.ndarray], dict[str, np.ndarray]]:
+                    tol: float) -> tuple[list[Attachment], list[Note], dict[str, np.ndarray], dict[str, np.ndarray]]:
     """Which part the tool carries when: attachments, notes, part poses (n,4,4) and carried masks."""
     n = traj.n
     rest = {name: geo.part_poses[name].copy() for name in geo.parts}
@@ -127,7 +127,7 @@ def attachments_for(cell: Cell, geo: CellGeometry, traj: Trajectory, T_U_F: np.n
         i = int(np.clip(np.searchsorted(traj.t, e.t - 1e-9), 0, n - 1)) if n else 0
         if e.kind == "grasp":
             if held is not None:
-                notes.append(f"{e.source}: grasp while already holding {held[0]}; ignored")
+                notes.append(Note("grasp", f"{e.source}: grasp while already holding {held[0]}; ignored", e.source))
                 continue
             tcp = (T_U_F[i] @ T_F_T)[:3, 3]
             dists = {name: _point_distance(geo.parts[name], rest[name], tcp) for name in geo.parts}
@@ -136,7 +136,8 @@ def attachments_for(cell: Cell, geo: CellGeometry, traj: Trajectory, T_U_F: np.n
                 closest = min(dists.items(), key=lambda kv: kv[1]) if dists else None
                 where = (f" (nearest: {closest[0]}, {closest[1] * 1000:.1f} mm)" if closest
                          else " (the cell has no part_*)")
-                notes.append(f"{e.source}: the grasp finds no part within {tol * 1000:.1f} mm of the TCP{where}")
+                notes.append(Note("grasp", f"{e.source}: the grasp finds no part within {tol * 1000:.1f} mm of the "
+                                  f"TCP{where}", e.source))
                 continue
             name = min(near)[1]
             held = (name, e.t, sp.inv(T_U_F[i]) @ rest[name])
@@ -147,7 +148,7 @@ def attachments_for(cell: Cell, geo: CellGeometry, traj: Trajectory, T_U_F: np.n
             held = None
     if held is not None:
         atts.append(Attachment(held[0], held[1], math.inf, held[2]))
-        notes.append(f"{held[0]} is never released: the program ends with it in the tool")
+        notes.append(Note("grasp", f"{held[0]} is never released: the program ends with it in the tool", held[0]))
     poses = {name: np.repeat(geo.part_poses[name][None], n, axis=0) for name in geo.parts}
     carried = {name: np.zeros(n, dtype=bool) for name in geo.parts}
     for a in atts:
@@ -269,7 +270,7 @@ def verify(solved: SolvedProgram, cell: Cell, spec: RobotSpec | None = None, *, 
         replay_json, replayed = _replay(cell, spec, traj, atts, contacts, cfg, ctx, allow)
         findings += replayed
         if not replay_json["ran"]:  # asked for and not done: the report says so, never silently
-            notes.append(f"MuJoCo replay not run: {replay_json['reason']}")
+            notes.append(Note("replay", f"MuJoCo replay not run: {replay_json['reason']}"))
     lap("replay")
     findings = fold_consequences(findings)
     findings.sort(key=lambda f: (f.t_s if f.t_s is not None else math.inf, f.motion, f.kind.value, f.bodies))

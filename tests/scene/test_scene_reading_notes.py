@@ -100,10 +100,8 @@ def test_a_tool_model_and_a_robot_base_without_geometry_get_a_note(tmp_path):
 
     c = load_cell(write(tmp_path, build))
     assert [s.name for s in c.steps] == ["step_1", "step_2"] and c.robot_base is not None
-    (step, base) = [n for n in c.notes if "holds no geometry" in n]
-    assert step.startswith("cell/step_2: step_2 holds no geometry") and "component's origin" in step
-    assert base.startswith("cell/robot_base: robot_base holds no geometry") and "origin" in base
-    assert not any("step_1" in n for n in c.notes)  # it has its work point
+    assert [(n.code, n.where) for n in c.notes] == [("no_geometry", "cell/step_2"), ("no_geometry", "cell/robot_base")]
+    # (step_1 has its work point)
 
 
 def test_a_part_in_a_cell_that_grasps_nothing_gets_a_note_naming_the_rule(tmp_path):
@@ -113,8 +111,7 @@ def test_a_part_in_a_cell_that_grasps_nothing_gets_a_note_naming_the_rule(tmp_pa
 
     c = load_cell(write(tmp_path, build))
     (note,) = c.notes
-    assert note.startswith("cell/part_0042: part_0042 is read as a workpiece by the naming rule part_<name>")
-    assert "grasps" in note
+    assert (note.code, note.where) == ("part_by_name", "cell/part_0042")
     # a cell whose step grasps (operation A): its parts are meant
     d = tmp_path / "grasping"
     d.mkdir()

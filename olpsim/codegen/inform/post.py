@@ -73,6 +73,7 @@ import numpy as np
 from ... import conventions as cv
 from ... import spatial as sp
 from ...errors import InputError
+from ...findings import Note
 from ...plan import ir
 from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
@@ -144,7 +145,7 @@ class InformPost(PostProcessor):
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel:
         return zone_model(pl_mm)
 
-    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
+    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[Note]:
         """The positions whose RCONF also fits another in-limit solution (:mod:`.rconf`)."""
         return ambiguity_notes(solved.solved if isinstance(solved, Job) else solved, spec)
 

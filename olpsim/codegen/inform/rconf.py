@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from ...findings import Note
+
 if TYPE_CHECKING:
     from ...ik.program import Branch, SolvedProgram
     from ...robot.spec import RobotSpec
@@ -84,7 +86,7 @@ def whole_turns(spec: RobotSpec, q: np.ndarray) -> list[np.ndarray]:
     return out
 
 
-def ambiguity_notes(solved: SolvedProgram, spec: RobotSpec) -> list[str]:
+def ambiguity_notes(solved: SolvedProgram, spec: RobotSpec) -> list[Note]:
     """The report's note naming the Cartesian positions (targets, circle points and the plan's home
     moves, which INFORM writes as Cartesian positions) whose RCONF also fits another in-limit
     solution. A move to joint values a read job states as such (``///PULSE``, labelled other than
@@ -108,4 +110,4 @@ def ambiguity_notes(solved: SolvedProgram, spec: RobotSpec) -> list[str]:
     note = (f"RCONF does not single out the verified solution at {len(hits)} position(s): another in-limit "
             f"solution has the same RCONF (first: {hits[0]}); the controller's choice between them is not "
             "documented: check it on the pendant, or narrow that axis's limits in robot.toml")
-    return [note]
+    return [Note("controller", note)]

@@ -34,6 +34,7 @@ import numpy as np
 
 from ... import conventions as cv
 from ... import spatial as sp
+from ...findings import Note
 from .. import model as limits
 from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
@@ -121,7 +122,7 @@ class _Machine:
         self.cm: dict[str, float] | None = None  # $LOAD.CM
         self.inertia: dict[str, float] | None = None  # $LOAD.J
         self.budget = 0
-        self.notes: dict[str, str] = {}  # what the program sets that verification does not model, once each
+        self.notes: dict[str, Note] = {}  # what the program sets that verification does not model, once each
         self.depth = 0
         if dat is not None:
             self.read_dat(dat)
@@ -455,8 +456,9 @@ class _Machine:
     def system(self, at: Where, name: str, index: str | None, value: str) -> None:
         f, i = at.file, at.line
         if name.startswith("$ACC"):
-            self.notes.setdefault("$ACC", f"{at}: {name} is read and not modelled: verification times every motion "
-                                          "with its own acceleration model (docs/verify_program.md §KRL)")
+            self.notes.setdefault("$ACC", Note("not_modelled", f"{at}: {name} is read and not modelled: verification "
+                                               "times every motion with its own acceleration model "
+                                               "(docs/verify_program.md §KRL)", str(at)))
         if name in ("$TOOL", "$BASE"):
             self.frame_set(at, name, value)
             return

@@ -50,6 +50,7 @@ import numpy as np
 
 from ... import conventions as cv
 from ...errors import InputError
+from ...findings import Note
 from ...plan import ir
 from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
@@ -181,14 +182,14 @@ class LsPost(PostProcessor):
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel:
         return ZoneModel((), into_arcs=False, why=ZONE_WHY)
 
-    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
+    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[Note]:
         out = ["Fanuc: every point is FINE; CNT is not a distance olpsim can verify (docs/fanuc-ls.md §5)"]
         t = self.dialect_of(spec).turn_joints
         out.append("Fanuc: the CONFIG turn numbers are those of " + ", ".join(f"J{j + 1}" for j in t)
                    + " (sources disagree: compare with a position saved on the controller)")
         if spec.coupled:
             out.append("Fanuc: joint values are the controller's (J3 against the horizontal: J3 = j3 - j2)")
-        return out
+        return [Note("controller", t) for t in out]
 
     # -- set-up ---------------------------------------------------------------------
     def begin(self, job: Job) -> None:

@@ -48,6 +48,7 @@ import numpy as np
 
 from ... import conventions as cv
 from ...errors import InputError
+from ...findings import Note
 from ...plan import ir
 from ...plan.blend import ZoneModel
 from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
@@ -198,7 +199,7 @@ class UrScriptPost(PostProcessor):
     def zone_model(self, pl_mm: tuple[float, ...] = ()) -> ZoneModel:
         return ZoneModel(None, into_arcs=False, why=ZONE_WHY, out_of_arcs=False)
 
-    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[str]:
+    def notes(self, solved: SolvedProgram | Job, spec: RobotSpec) -> list[Note]:
         out = ["URScript: targets are written in the Base frame (calibration frames baked in); joint moves "
                "are movej to the verified joints"]
         sp_ = solved.solved if isinstance(solved, Job) else solved
@@ -212,7 +213,7 @@ class UrScriptPost(PostProcessor):
                                f"runs at the slower verified leading-axis speed {min(v):.4f} rad/s in every cycle")
         out.append("URScript: the payload is not written; set the tool's mass and centre of gravity in the "
                    "installation")
-        return out
+        return [Note("controller", t) for t in out]
 
     # -- set-up ---------------------------------------------------------------------
     def begin(self, job: Job) -> None:

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from ... import conventions as cv
+from ...findings import Note
 from .. import model as limits
 from ..model import Dwell, FrameData, Move, Pose, ProgramFile, ProgramReadError, SetOut, Step, ToolData, WaitIn, Where
 
@@ -342,7 +343,7 @@ class _Run:
         self.steps: list[Step] = []
         self.tools: dict[str, np.ndarray | None] = {}
         self.tool = INSTALLATION_TCP
-        self.notes: list[str] = []
+        self.notes: list[Note] = []
         self.accel_noted = False
         self.executed = 0
 
@@ -475,8 +476,9 @@ class _Run:
                        "errors there")
         if abs(a - ACCEL_RATE * v) > 1e-3 * ACCEL_RATE * v and not self.accel_noted:
             self.accel_noted = True
-            self.notes.append(f"{at}: {fn} a={a:g}: verify times every move on its own profile (full speed in "
-                              "0.2 s, a = 5 v); the program's accelerations are not modelled")
+            self.notes.append(Note("not_modelled", f"{at}: {fn} a={a:g}: verify times every move on its own profile "
+                                   "(full speed in 0.2 s, a = 5 v); the program's accelerations are not modelled",
+                                   str(at)))
         common: dict[str, Any] = dict(tool=self.tool, frame=BASE, zone=zone, acceleration=a, check_config=False)
         self.tools.setdefault(self.tool, None)
         if fn == "movej":
@@ -484,8 +486,9 @@ class _Run:
             if isinstance(q, _JointsV):
                 self.steps.append(Move(at, "MoveAbsJ", joints=q.q, joint_speed=v, **common))
             elif isinstance(q, _PoseV):
-                note = (f"{at}: movej to a pose: the controller solves it nearest the joints it stands at; "
-                        "verified in the solution nearest the previous joints")
+                note = Note("assumed",
+                            f"{at}: movej to a pose: the controller solves it nearest the joints it stands at; "
+                            "verified in the solution nearest the previous joints", str(at))
                 if note not in self.notes:
                     self.notes.append(note)
                 self.steps.append(Move(at, "MoveJ", target=self.pose(q), joint_speed=v, **common))

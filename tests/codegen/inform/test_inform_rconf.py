@@ -21,7 +21,7 @@ def _report(name):
 def test_obstacle_path_names_its_ambiguous_positions_and_the_count_agrees_with_the_ik_command():
     spec, rep = _report("obstacle_path")
     assert rep.ok
-    notes = [n for n in rep.notes if n.startswith("RCONF does not single out")]
+    notes = [n.text for n in rep.notes if n.code == "controller" and n.text.startswith("RCONF")]
     assert len(notes) == 1
     # independent count: the scalar solver and rconf_ambiguous (what `olpsim ik` reports), position by position
     kin = Kinematics(spec)
@@ -41,7 +41,7 @@ def test_obstacle_path_names_its_ambiguous_positions_and_the_count_agrees_with_t
 
 def test_rapid_cells_get_no_such_note():
     _, rep = _report("pick_place")
-    assert rep.ok and not [n for n in rep.notes if "RCONF" in n]
+    assert rep.ok and not [n for n in rep.notes if n.code == "controller" and "RCONF" in n.text]
 
 
 def _ik_twins(spec, solved) -> int:
@@ -72,7 +72,7 @@ def test_the_inform_post_s_notes_hook_gives_the_report_s_note_without_solving():
     post's note in the report."""
     spec, rep = _report("obstacle_path")
     notes = InformPost().notes(rep.solved, spec)
-    assert len(notes) == 1 and f"at {_ik_twins(spec, rep.solved)} position(s)" in notes[0]
+    assert len(notes) == 1 and f"at {_ik_twins(spec, rep.solved)} position(s)" in notes[0].text
     assert notes[0] in rep.notes
     # a home without a twin (T = 200: T - 360 reads T < 180), then T at 160 (twin -200: both T < 180)
     # and 100 (twin -260), and one without (T = 240)
@@ -91,7 +91,8 @@ def test_the_inform_post_s_notes_hook_gives_the_report_s_note_without_solving():
     assert solved.ok
     got = InformPost().notes(solved, spec)
     assert _ik_twins(spec, solved) == 2
-    assert "at 2 position(s)" in got[0] and "first: step_1 (MoveJ #2): axis 6 at 160.0 deg or -200.0 deg" in got[0]
+    assert got[0].code == "controller"
+    assert "at 2 position(s)" in got[0].text and "first: step_1 (MoveJ #2): axis 6 at 160.0 deg or -200.0 deg" in got[0].text
 
 
 def test_whole_turns_are_the_ik_stage_s_duplicates_in_the_same_branch():
@@ -126,7 +127,7 @@ def test_a_joint_target_gets_no_rconf_note(tmp_path):
     path.write_bytes(PULSES.encode("ascii"))
     rep = verify_program(cell, path, replay=False, pulses_per_deg=(100.0,) * 6)
     assert rep.ok, rep.text()
-    assert not [n for n in rep.notes if "RCONF" in n]
+    assert not [n for n in rep.notes if n.code == "controller" and "RCONF" in n.text]
     spec = robot_for(cell.config)
     home = tuple(np.radians([0, 0, 0, 0, -30, 0]))
     for label, notes in (("home", 1), ("", 0)):

@@ -166,8 +166,7 @@ def test_the_load_accelerations_and_binary_status_are_stated():
     assert [m.frame for m in prog.moves] == ["$BASE", "$BASE", "$BASE", "$BASE#2"]
     assert np.allclose(prog.frame("$BASE#2").T_R_B, cv.pose_from_kuka([600, 0, 0], [0, 0, 0]))
     assert lin3.target.declared.line == 15
-    assert prog.notes == ("L.src:7: $ACC.CP is read and not modelled: verification times every motion with its own "
-                          "acceleration model (docs/verify_program.md §KRL)",)
+    assert [(n.code, n.where) for n in prog.notes] == [("not_modelled", "L.src:7")] and "$ACC.CP" in prog.notes[0].text
 
 
 @pytest.mark.parametrize(("old", "new", "line", "word"), [

@@ -182,7 +182,7 @@ def test_zone_model_makes_corners_at_a_movec_fine():
            ir.MoveL("e", T(1.0), ir.Speed())]
     out, notes = apply_zones(seq, sp.pose(None, [0.0, 0.0, 0.0]), model=model)
     assert [o.zone.fine for o in out] == [True, True, False, False, True]
-    assert any("circular move" in n for n in notes)
+    assert any(n.code == "zone_changed" and "circular move" in n.text for n in notes)
 
 
 def test_program_names_are_urscript_identifiers():

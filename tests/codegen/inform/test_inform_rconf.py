@@ -92,7 +92,8 @@ def test_the_inform_post_s_notes_hook_gives_the_report_s_note_without_solving():
     got = InformPost().notes(solved, spec)
     assert _ik_twins(spec, solved) == 2
     assert got[0].code == "controller"
-    assert "at 2 position(s)" in got[0].text and "first: step_1 (MoveJ #2): axis 6 at 160.0 deg or -200.0 deg" in got[0].text
+    text = got[0].text
+    assert "at 2 position(s)" in text and "first: step_1 (MoveJ #2): axis 6 at 160.0 deg or -200.0 deg" in text
 
 
 def test_whole_turns_are_the_ik_stage_s_duplicates_in_the_same_branch():

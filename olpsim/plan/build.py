@@ -162,11 +162,14 @@ class _Builder:
     def path(self, p) -> None:
         # The curve is the flange's path: the tool models on it fix the flange (their work point,
         # where the tool meets the flange, lies on the curve), as steps do; TCP = flange @ T_F_T.
+        # A seam's curve is the TCP's (the torch tip runs on the joint line), and it runs as drawn.
         T_T_F = sp.inv(self.T_F_T)
         frame = p.frame or self.default
+        seam = p.kind == "seam"
         self.vias(p.number)  # before the nearest-end choice: the path is entered from the last via
         here = (self.prev @ T_T_F)[:3, 3]
-        if not p.closed and np.linalg.norm(np.asarray(p.end) - here) < np.linalg.norm(np.asarray(p.start) - here):
+        nearer_end = np.linalg.norm(np.asarray(p.end) - here) < np.linalg.norm(np.asarray(p.start) - here)
+        if not seam and not p.closed and nearer_end:
             p = p.reversed()
         curves = [SegmentCurve(seg, p.name) for seg in p.segments]
         offsets = np.concatenate([[0.0], np.cumsum([c.length for c in curves])])
@@ -176,15 +179,23 @@ class _Builder:
             stations = [(0.0, sp.matrix_to_quat((self.prev @ T_T_F)[:3, :3]))]
 
         def pose_at(s_global: float, point_U: np.ndarray) -> np.ndarray:
-            """The TCP pose in {U} where the flange is at ``point_U`` on the curve."""
-            q = _orientation(stations, s_global)
-            return sp.pose(sp.quat_to_matrix(q), point_U) @ self.T_F_T
+            """The TCP pose in {U} where the flange (a seam's TCP) is at ``point_U`` on the curve."""
+            R_U_F = sp.quat_to_matrix(_orientation(stations, s_global))
+            if seam:
+                point_U = point_U - R_U_F @ self.T_F_T[:3, 3]
+            return sp.pose(R_U_F, point_U) @ self.T_F_T
 
         tol = self.cfg.path.chord_tol_mm / 1000.0
         max_step = self.cfg.path.max_step_mm / 1000.0
         breaks = [s for s, _ in stations]
         ops = self.operations(p)
-        self.move("joint", p.name, frame, pose_at(0.0, curves[0].point(0.0)[0]), "path entry", zone=ir.FINE)
+        entry_T = pose_at(0.0, curves[0].point(0.0)[0])
+        m = self.cfg.motion
+        if seam:  # the torch reaches the joint along its axis, and leaves it so (approach_mm, retract_mm)
+            self.move("joint", p.name, frame, _offset_z(entry_T, -m.approach_mm / 1000.0), "approach", zone=ir.FINE)
+            self.move("linear", p.name, frame, entry_T, "path entry", zone=ir.FINE)
+        else:
+            self.move("joint", p.name, frame, entry_T, "path entry", zone=ir.FINE)
         self.emit_ops(p, ops)
         first, entry = len(self.body), self.prev
         for c, s0 in zip(curves, offsets[:-1], strict=True):
@@ -209,6 +220,8 @@ class _Builder:
                         for w in np.linspace(u, v, k + 1)[1:]:
                             self.move("linear", p.name, frame, pose_at(s0 + w, c.point(w)[0]), "path")
         self.path_motion(p, first, entry)
+        if seam:
+            self.move("linear", p.name, frame, _offset_z(self.prev, -m.retract_mm / 1000.0), "retract", zone=ir.FINE)
 
     def path_motion(self, p, first: int, entry: np.ndarray) -> None:
         """Inside a path the robot runs through its points ([path] motion, docs/blending.md "Paths"):

@@ -40,6 +40,7 @@ def read_cell(step_path, config: CellConfig | None = None, meanwhile=None) -> Ce
     forked = can_fork()
     pending = start(str(step_path), _read_step, step_path, deviation=cfg.mesh.deviation_mm / 1000.0,
                     angle=math.radians(cfg.mesh.angle_deg), chord_tol=cfg.path.chord_tol_mm / 1000.0,
+                    seam_step=cfg.process.sample_mm / 1000.0,
                     check=not forked)
     try:
         if forked:

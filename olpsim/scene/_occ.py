@@ -9,11 +9,19 @@ command line imports it only when a command needs it.
 
 from __future__ import annotations
 
+from OCP.Bnd import Bnd_Box
 from OCP.BRep import BRep_Builder, BRep_Tool
 from OCP.BRepAdaptor import BRepAdaptor_Curve
+from OCP.BRepBndLib import BRepBndLib
+from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeVertex
+from OCP.BRepClass3d import BRepClass3d_SolidClassifier
+from OCP.BRepExtrema import BRepExtrema_DistShapeShape, BRepExtrema_SupportType
+from OCP.BRepGProp import BRepGProp_Face
 from OCP.BRepMesh import BRepMesh_IncrementalMesh
 from OCP.GCPnts import GCPnts_AbscissaPoint, GCPnts_QuasiUniformDeflection
 from OCP.GeomAbs import GeomAbs_BSplineCurve, GeomAbs_Circle, GeomAbs_Line
+from OCP.GeomAPI import GeomAPI_ProjectPointOnSurf
+from OCP.gp import gp_Pnt, gp_Vec
 from OCP.IFSelect import IFSelect_RetDone
 from OCP.Interface import Interface_Static
 from OCP.Message import Message, Message_Gravity
@@ -22,7 +30,7 @@ from OCP.STEPControl import STEPControl_AsIs
 from OCP.TCollection import TCollection_AsciiString, TCollection_ExtendedString
 from OCP.TDataStd import TDataStd_Name
 from OCP.TDocStd import TDocStd_Document
-from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_REVERSED, TopAbs_SOLID, TopAbs_VERTEX
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_IN, TopAbs_REVERSED, TopAbs_SOLID, TopAbs_VERTEX
 from OCP.TopExp import TopExp_Explorer
 from OCP.TopLoc import TopLoc_Location
 from OCP.TopoDS import TopoDS, TopoDS_Compound
@@ -36,7 +44,12 @@ except ImportError:  # pragma: no cover - OCP 7.x
     from OCP.TColStd import TColStd_SequenceOfAsciiString as AsciiStringSequence
     from OCP.TDF import TDF_LabelSequence as LabelSequence
 
+BRepExtrema_IsInFace = BRepExtrema_SupportType.BRepExtrema_IsInFace
+
 __all__ = [
+    "Bnd_Box", "BRepBndLib", "BRepBuilderAPI_MakeVertex", "BRepClass3d_SolidClassifier",
+    "BRepExtrema_DistShapeShape", "BRepExtrema_IsInFace", "BRepGProp_Face", "GeomAPI_ProjectPointOnSurf",
+    "gp_Pnt", "gp_Vec", "TopAbs_IN",
     "BRep_Builder", "BRep_Tool", "BRepAdaptor_Curve", "BRepMesh_IncrementalMesh",
     "GCPnts_AbscissaPoint", "GCPnts_QuasiUniformDeflection", "GeomAbs_BSplineCurve",
     "GeomAbs_Circle", "GeomAbs_Line", "IFSelect_RetDone", "Interface_Static",

@@ -11,6 +11,7 @@ from .cell import Body, Cell, CellPath, Frame, Ignored, Orient, RobotBase, Step,
 from .config import CellConfig
 from .geometry import JOIN_TOL, Mesh, chain, project, ro
 from .naming import Role, copy_original, display_name, freecad_copy_of, near_miss, role_of
+from .seams import seam_path
 from .tree import Node, StepFile
 
 #: Two work points closer than this are the same point (m).
@@ -148,7 +149,7 @@ def _freecad_copies(by_kind: dict[str, list[tuple[Role, Node]]]) -> None:
     both, as two decorations of one name (``step_3:1``, ``step_3:2``) are. FreeCAD labels a copy with the
     original's label followed by three digits (``step_3`` -> ``step_3001``, as the copy itself or, in
     FreeCAD 0.20, which numbers the copy of ``step_3`` ``step_004``, as its bodies: ``step_3_body001``)."""
-    for kind in ("step", "path", "via"):
+    for kind in ("step", "path", "seam", "via"):
         found = by_kind[kind]
         owner: dict[str, tuple[Role, Node]] = {}  # a name (the component's, or its geometry's) -> its component
         for r, n in found:
@@ -188,7 +189,7 @@ def _reading_notes(by_kind: dict[str, list[tuple[Role, Node]]], cfg: CellConfig)
             notes.append(f"{node.path}: robot_base holds no geometry, so the robot is mounted at the component's "
                          "origin and axes (its placement), with no pedestal to check for collisions")
     grasps = {op.letter for op in cfg.operations if op.kind == "grasp"}
-    if not any(set(r.ops) & grasps for r, _ in by_kind["step"] + by_kind["path"]):
+    if not any(set(r.ops) & grasps for r, _ in by_kind["step"] + by_kind["path"] + by_kind["seam"]):
         notes += [f"{node.path}: {role.name} is read as a workpiece by the naming rule part_<name> (what grasp "
                   "operations pick up), though no step or path of the cell grasps; rename it if it is a fixed "
                   "component" for role, node in by_kind["part"]]
@@ -298,15 +299,16 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
     for root in sf.roots:
         col.visit(root, "")
     by_kind: dict[str, list[tuple[Role, Node]]] = {k: [] for k in
-                                                   ("step", "path", "via", "orient", "frame", "robot_base", "risk",
-                                                    "part")}
+                                                   ("step", "path", "seam", "via", "orient", "frame", "robot_base",
+                                                    "risk", "part")}
     held: dict[int, str] = {}  # id(node) -> the frame that holds it
     for role, node, holder in col.entities:
         by_kind[role.kind].append((role, node))
         held[id(node)] = holder
     if freecad:
         _freecad_copies(by_kind)
-    _unique([(r.number, n, r.name) for r, n in by_kind["step"] + by_kind["path"]], "steps or paths with one number")
+    _unique([(r.number, n, r.name) for r, n in by_kind["step"] + by_kind["path"] + by_kind["seam"]],
+            "steps or paths with one number")
     _unique([((r.number, r.index), n, r.name) for r, n in by_kind["via"]], "vias with one step and place")
     for kind in ("orient", "frame", "risk", "part", "robot_base"):
         _unique([(r.key, n, r.name) for r, n in by_kind[kind]], f"{kind} components with one name")
@@ -325,6 +327,7 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
         segs, closed = chain([e for n in node.walk() for e in n.edges], f"{node.path}: {role.name}")
         paths.append(CellPath(role.name, role.number, role.ops, node.path, segs, closed, (), held[id(node)]))
     paths = _attach_orients(sorted(paths, key=lambda p: p.number), by_kind["orient"], cfg)
+    paths = sorted(paths + _seams(sf, by_kind, held, col.obstacles, cfg), key=lambda p: p.number)
     _check_step_motions(cfg, steps, paths)
     frames = tuple(Frame(r.name, n.path, n.T_U_N, Mesh.concat(col.markers.get(id(n), [])))
                    for r, n in by_kind["frame"])
@@ -357,6 +360,22 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
                 bodies("risk"), tuple(col.obstacles), tool_models[0] if tool_models else Mesh.empty(),
                 tuple(col.ignored), tuple(col.notes + _reading_notes(by_kind, cfg)), vias=vias)
     return calibrated(cell)  # the cell as built: cell.toml [calibration]'s measured poses applied
+
+
+def _seams(sf: StepFile, by_kind, held: dict, obstacles: list[Body], cfg: CellConfig) -> list[CellPath]:
+    """The ``seam_*`` components as paths of torch poses (:func:`.seams.seam_path`), on the faces of the
+    cell's obstacles, parts and pedestal."""
+    owners = {b.instance_path for b in obstacles}
+    owners |= {d.path for k in ("part", "robot_base") for _, n in by_kind[k] for d in n.walk()}
+    contacts = {c.path: c for c in sf.seams}
+    out = []
+    for role, node in by_kind["seam"]:
+        assert role.number is not None  # seam_<n>, as for paths
+        _check_ops(role, node, cfg)
+        segs, closed = chain([e for n in node.walk() for e in n.edges], f"{node.path}: {role.name}")
+        out.append(seam_path(role.name, role.number, role.ops, node.path, segs, closed, contacts.get(node.path),
+                             owners, cfg, held[id(node)]))
+    return out
 
 
 def _vias(found, held: dict, cfg: CellConfig, steps, paths) -> tuple[Via, ...]:

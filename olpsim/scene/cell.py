@@ -91,7 +91,9 @@ class CellPath:
     """Path ``number`` (``path_<number><ops>``): segments chained and oriented start to end.
 
     The direction is the first edge's in the file; the planner runs it from the
-    end nearest the previous target (:meth:`reversed`).
+    end nearest the previous target (:meth:`reversed`). A ``seam_<number><ops>`` is one of kind
+    "seam" (:mod:`.seams`): its curve is the TCP's path, its stations the torch poses found from the
+    faces along it, and it runs the way it is drawn.
     """
 
     name: str
@@ -102,6 +104,8 @@ class CellPath:
     closed: bool
     orients: tuple[Orient, ...]  # sorted by s
     frame: str = ""  # the frame_* (fixture) that holds it; "" when none does
+    kind: str = "path"  # "path" (the flange's curve) or "seam" (the TCP's, with torch stations)
+    faces: tuple[str, ...] = ()  # a seam's: the instance paths of the components whose faces meet along it
 
     @property
     def length(self) -> float:
@@ -120,7 +124,8 @@ class CellPath:
         orients = tuple(Orient(o.name, o.instance_path, o.T_U_F, o.T_U_T, L - o.s, o.distance)
                         for o in reversed(self.orients))
         return CellPath(self.name, self.number, self.ops, self.instance_path,
-                        tuple(s.reversed() for s in reversed(self.segments)), self.closed, orients, self.frame)
+                        tuple(s.reversed() for s in reversed(self.segments)), self.closed, orients, self.frame,
+                        self.kind, self.faces)
 
 
 @dataclass(frozen=True, eq=False)

@@ -139,6 +139,16 @@ class PathConfig:
 
 
 @dataclass(frozen=True)
+class ProcessConfig:
+    """``[process]``: how the torch stands on a ``seam_*`` (docs/cell_toml.md, "[process]")."""
+
+    work_angle_deg: float = 0.0  # about the travel direction, from the bisector of the two faces
+    travel_angle_deg: float = 0.0  # in the travel plane: > 0 push (tip leads), < 0 drag (tip trails)
+    tip_mm: float = 0.0  # the process tip: the tool within this of the TCP may touch its seam's faces
+    sample_mm: float = 5.0  # the faces are found at points of the seam at most this far apart
+
+
+@dataclass(frozen=True)
 class RiskConfig:
     max_deg_per_mm: float  # a move turning the tool faster than this is interpolated finely
     step_mm: float  # interpolation step inside risk zones (position, linear)
@@ -181,6 +191,7 @@ class CellConfig:
     #: check (:meth:`olpsim.codegen.base.PostProcessor.check_cell`), and how messages name the file.
     given: frozenset[str] = frozenset()
     where: str = "cell.toml"
+    process: ProcessConfig = ProcessConfig()
 
     def key(self, dotted: str) -> str:
         """``file: dotted.key``, as messages name a key of this cell.toml."""
@@ -204,6 +215,10 @@ def _robot(name: str, where: str):
         return load_robot(name)
     except UnknownRobot as e:
         raise InputError(f"{where}: {e}") from None
+
+
+#: A torch tilted this far from the bisector of its seam's faces (or more) would lie on a face.
+MAX_PROCESS_ANGLE_DEG = 80.0
 
 
 def _length(t: Table, k: str, default: float, lo: float = 0.0, lo_open: bool = False, why_lo: str = "") -> float:
@@ -404,7 +419,12 @@ def config_from_dict(d: dict, where: str = "cell.toml", robot: str | None = None
                       _turn(rk, "step_deg", 2.0, lo=MIN_STEP_DEG, why_lo=WHY_STEP_DEG))
     mesh = MeshConfig(_length(me, "deviation_mm", 0.5, lo=MIN_RESOLUTION_MM, why_lo=WHY_DEVIATION),
                       me.num("angle_deg", 20.0, lo=MIN_MESH_ANGLE_DEG, hi=90.0, why_lo=WHY_MESH_ANGLE))
-    for t in (pt, rk, me):
+    pr = top.table("process")
+    process = ProcessConfig(pr.num("work_angle_deg", 0.0, lo=-MAX_PROCESS_ANGLE_DEG, hi=MAX_PROCESS_ANGLE_DEG),
+                            pr.num("travel_angle_deg", 0.0, lo=-MAX_PROCESS_ANGLE_DEG, hi=MAX_PROCESS_ANGLE_DEG),
+                            _length(pr, "tip_mm", 0.0),
+                            _length(pr, "sample_mm", 5.0, lo=MIN_STEP_MM, why_lo=WHY_STEP_MM))
+    for t in (pt, rk, me, pr):
         t.done()
     cfg = CellConfig(
         source=source, robot=spec.name, expect=expect, program_name=name, languages=langs,
@@ -412,7 +432,8 @@ def config_from_dict(d: dict, where: str = "cell.toml", robot: str | None = None
         frame_numbers=tuple(frame_numbers), given=given, where=where,
         motion=_motion(top.table("motion"), spec),
         operations=_operations(top.table("operations")), tool=_tool(top.table("tool")),
-        verify=verify, path=path, risk=risk, mesh=mesh, calibration=_calibration(top.table("calibration")),
+        verify=verify, path=path, risk=risk, mesh=mesh, process=process,
+        calibration=_calibration(top.table("calibration")),
     )
     top.done()
     return cfg

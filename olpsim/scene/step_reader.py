@@ -17,7 +17,9 @@ import numpy as np
 from ..errors import InputError
 from . import _occ as o
 from .geometry import Mesh, ro
+from .naming import display_name, role_of
 from .occ_geometry import classify_edge, free_edges, free_vertices, has_solid, tessellate, trsf_matrix
+from .occ_seams import seam_contacts
 from .step_check import check_step_text, header_writer
 from .tree import Node, StepFile, canonical_unit
 
@@ -25,6 +27,7 @@ from .tree import Node, StepFile, canonical_unit
 MESH_DEVIATION = 0.5e-3
 MESH_ANGLE = 0.35
 CHORD_TOL = 0.1e-3
+SEAM_STEP = 5e-3
 
 
 def _declared_unit(reader) -> str:
@@ -41,6 +44,7 @@ class _Builder:
     def __init__(self, deviation: float, angle: float, chord_tol: float):
         self.deviation, self.angle, self.chord_tol = deviation, angle, chord_tol
         self._meshes: dict[str, Mesh] = {}  # product label entry -> its solids' mesh in the product's frame
+        self.shapes: dict[int, object] = {}  # id(leaf node) -> its located shape (for the seams' faces)
 
     def _mesh(self, ref, T) -> Mesh:
         """The product's solids in {U}: tessellated once per product, then placed (a tool model repeated
@@ -79,11 +83,37 @@ class _Builder:
             raise
         except Exception as e:  # OCCT raises Standard_Failure subclasses on broken geometry
             raise InputError(f"{where}: its geometry cannot be read ({type(e).__name__}: {e})") from None
-        return Node(names, product, ro(T), (), mesh, edges, ro(verts))
+        leaf = Node(names, product, ro(T), (), mesh, edges, ro(verts))
+        self.shapes[id(leaf)] = shape
+        return leaf
+
+    def seams(self, roots, step: float):
+        """The faces along every ``seam_*`` component (:func:`.occ_seams.seam_contacts`): its edges
+        against the solids of every leaf outside it."""
+        seams, inside = [], set()
+        for r in roots:
+            for n in r.walk():
+                try:
+                    kind = role_of(display_name(n.raw_name, n.product), n.path).kind
+                except InputError:
+                    continue  # the cell's builder reports the name
+                if kind == "seam" and id(n) not in inside:
+                    leaves = [d for d in n.walk() if not d.children]
+                    inside |= {id(d) for d in n.walk()}
+                    seams.append((n.path, [e for d in leaves if d.edges for e in free_edges(self.shapes[id(d)])]))
+        if not seams:
+            return ()
+        owners = [(n.path, self.shapes[id(n)]) for r in roots for n in r.walk()
+                  if not n.children and id(n) not in inside and not n.mesh.is_empty]
+        try:
+            return seam_contacts(seams, owners, step)
+        except Exception as e:  # OCCT raises Standard_Failure subclasses on broken geometry
+            raise InputError(f"{seams[0][0]}: the faces along the seam cannot be found ({type(e).__name__}: "
+                             f"{e})") from None
 
 
 def read_step(path, deviation: float = MESH_DEVIATION, angle: float = MESH_ANGLE,
-              chord_tol: float = CHORD_TOL, check: bool = True) -> StepFile:
+              chord_tol: float = CHORD_TOL, check: bool = True, seam_step: float = SEAM_STEP) -> StepFile:
     """The instance tree of a STEP file, in metres.
 
     ``deviation`` (m) and ``angle`` (rad) bound the tessellation of solids;
@@ -91,6 +121,7 @@ def read_step(path, deviation: float = MESH_DEVIATION, angle: float = MESH_ANGLE
     truncated or unreadable file, or one without shapes, is an :class:`InputError`.
     Placements are expected rigid (build_cell refuses scaled and mirrored ones): a product's
     mesh is made once in its own frame and moved to each instance.
+    ``seam_step`` (m): how far apart the faces along a ``seam_*`` are looked for.
     ``check=False`` skips :func:`check_step_text`, for a caller that runs it itself
     (:func:`olpsim.scene.read_cell` runs it beside the reader's child, in parallel).
     """
@@ -121,7 +152,7 @@ def read_step(path, deviation: float = MESH_DEVIATION, angle: float = MESH_ANGLE
     b = _Builder(deviation, angle, chord_tol)
     roots = tuple(b.node(free.Value(i), o.TopLoc_Location(), (o.label_name(free.Value(i)),))
                   for i in range(1, free.Length() + 1))
-    sf = StepFile(path, canonical_unit(unit), roots, header_writer(path))
+    sf = StepFile(path, canonical_unit(unit), roots, header_writer(path), b.seams(roots, seam_step))
     if not any(n.mesh.n_triangles or n.edges or len(n.vertices) for n in sf.walk()):
         raise InputError(f"{path}: the STEP file holds no shapes (an empty assembly?)")
     return sf

@@ -42,6 +42,26 @@ class Node:
             yield from c.walk()
 
 
+@dataclass(frozen=True, eq=False)
+class SeamSample:
+    """A point of a ``seam_*`` edge, its tangent (the edge's direction) and the faces of the joint there:
+    the outward ``normals`` (k, 3) of the faces it lies on, on their open side, and the instance path of
+    the component owning each (:mod:`.occ_seams`)."""
+
+    point: np.ndarray
+    tangent: np.ndarray
+    normals: np.ndarray
+    owners: tuple[str, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class SeamContacts:
+    """The samples of one ``seam_*`` component (``path``: its node's instance path)."""
+
+    path: str
+    samples: tuple[SeamSample, ...]
+
+
 #: A length unit as OCCT reports a file's (``INCH``, ``millimetre``, ``METRE``, ``metre`` ...) -> its one
 #: spelling in olpsim (docs/cad-step.md §3).
 _UNITS = {
@@ -72,6 +92,7 @@ class StepFile:
     #: the system that wrote the file, as its header names it (FILE_NAME's originating system, else its
     #: FILE_DESCRIPTION): "FreeCAD", "Open CASCADE 8.0", "" when the header says nothing
     writer: str = ""
+    seams: tuple[SeamContacts, ...] = ()  # the faces along every seam_* (:mod:`.occ_seams`)
 
     def walk(self):
         for r in self.roots:

@@ -138,12 +138,14 @@ def _body_pieces(body: str, mesh, T_U_body: np.ndarray) -> list[Piece]:
     return out
 
 
-def _tool_pieces(mesh_F) -> list[Piece]:
+def _tool_pieces(mesh_F, T_F_T, tip: float) -> list[Piece]:
+    """The tool's pieces: body ``tool``, and ``tool/tip`` for those within ``tip`` of the TCP."""
     out = []
-    for p in g.convex_pieces(mesh_F):
-        v = p.vertices
-        ctr = (v.min(0) + v.max(0)) / 2
-        out.append(Piece(g.TOOL, _coal_convex(v), np.eye(4), ctr, float(np.linalg.norm(v - ctr, axis=1).max())))
+    for name, pieces in zip((g.TOOL, g.TOOL_TIP), g.tool_split(g.convex_pieces(mesh_F), T_F_T, tip), strict=True):
+        for p in pieces:
+            v = p.vertices
+            ctr = (v.min(0) + v.max(0)) / 2
+            out.append(Piece(name, _coal_convex(v), np.eye(4), ctr, float(np.linalg.norm(v - ctr, axis=1).max())))
     return out
 
 
@@ -180,7 +182,8 @@ def cell_geometry(cell, spec) -> CellGeometry:
             static += [(p, np.asarray(b.T_U_X)) for p in _body_pieces(g.pedestal_body(b.name), b.mesh, b.T_U_X)]
     parts = {b.name: _body_pieces(g.part_body(b.name), b.mesh, b.T_U_X) for b in cell.parts}
     return CellGeometry(
-        robot=_robot_pieces(spec), tool=_tool_pieces(cell.tool), parts=parts,
+        robot=_robot_pieces(spec), parts=parts,
+        tool=_tool_pieces(cell.tool, cell.config.tool.T_F_T, cell.config.process.tip_mm / 1000.0),
         part_poses={b.name: np.asarray(b.T_U_X, dtype=float) for b in cell.parts},
         static=static, adjacent=adjacent, base_link=spec.base_link, flange_link=spec.flange_parent,
     )

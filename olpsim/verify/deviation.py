@@ -6,6 +6,11 @@ inner points cut the corners; this module measures what comes of both on the ver
 trajectory: the flange position of every sample of the path's motions against the exact
 curve (lines and arcs in closed form, B-splines by their exact evaluation on a grid fine
 enough that its own error is far below the tolerance), the largest distance per path.
+
+A seam's curve is the TCP's path (docs/cad-step.md §6): there the TCP is measured, over the seam's
+own motions (not its approach, entry and retract), and so is the torch axis (the TCP's z) against
+the axis the faces give at that point of the seam (the bisector of their normals, turned by the
+work and travel angles of cell.toml ``[process]``), the largest angle per seam.
 """
 
 from __future__ import annotations
@@ -34,6 +39,24 @@ class PathDeviation:
     t1: float = 0.0
     points: int = 0
     stops: int = 0
+    kind: str = "path"  # "seam": measured at the TCP, with the torch axis
+    axis_error: float = 0.0  # a seam's largest angle (rad) of the torch axis from the faces' axis
+
+
+def _axis_error(path, T_U_T: np.ndarray, s: np.ndarray) -> float:
+    """The largest angle between the TCP's z and the seam's torch axis at arc lengths ``s``."""
+    from .. import spatial as sp
+
+    st = [(o.s, sp.matrix_to_quat(np.asarray(o.T_U_T)[:3, :3])) for o in path.orients]
+    worst = 0.0
+    for T, si in zip(T_U_T, s, strict=True):
+        q = st[0][1]
+        for (s0, q0), (s1, q1) in zip(st, st[1:], strict=False):
+            if si >= s0:
+                q = sp.slerp(q0, q1, 0.0 if s1 - s0 < 1e-12 else min(1.0, (si - s0) / (s1 - s0)))
+        want = sp.quat_to_matrix(q)[:, 2]
+        worst = max(worst, float(np.arccos(np.clip(T[:3, 2] @ want, -1.0, 1.0))))
+    return worst
 
 
 def _curve_points(path) -> np.ndarray:
@@ -48,11 +71,14 @@ def _curve_points(path) -> np.ndarray:
     return np.concatenate(pts)
 
 
-def _distances(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
-    """Distance of each point to the polyline (nearest vertex by a k-d tree, then its two edges)."""
+def _distances(points: np.ndarray, polyline: np.ndarray, arc: list | None = None) -> np.ndarray:
+    """Distance of each point to the polyline (nearest vertex by a k-d tree, then its two edges);
+    ``arc``, when given, receives the arc length of each point's nearest vertex."""
     from scipy.spatial import cKDTree
 
     _, k = cKDTree(polyline).query(points)
+    if arc is not None:
+        arc.append(np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(polyline, axis=0), axis=1))])[k])
     best = np.linalg.norm(points - polyline[k], axis=1)
     for j0 in (k - 1, k):
         a = polyline[np.clip(j0, 0, len(polyline) - 1)]
@@ -77,18 +103,29 @@ def _stops(traj, move: np.ndarray, ks: list[int]) -> int:
     return n
 
 
-def path_deviations(cell, traj, T_U_F: np.ndarray) -> list[PathDeviation]:
+def path_deviations(cell, traj, T_U_F: np.ndarray, labels: dict[int, str] | None = None) -> list[PathDeviation]:
     """Per path of ``cell``: the largest distance of the flange (``T_U_F`` (n, 4, 4), the trajectory's
-    samples) from the curve over the samples of the path's linear and circular motions."""
+    samples) from the curve over the samples of the path's linear and circular motions; per seam, of
+    the TCP over its motions labelled "path" or a risk refinement's (``labels``: each motion's label
+    by its number), and the torch axis's largest error."""
     out = []
     move = np.asarray(traj.move)
+    T_F_T = np.asarray(cell.config.tool.T_F_T)
     for p in cell.paths:
-        ks = [k for k, m in enumerate(traj.moves) if m.source == p.name and m.kind in ("MoveL", "MoveC")]
+        seam = p.kind == "seam"
+        ks = [k for k, m in enumerate(traj.moves) if m.source == p.name and m.kind in ("MoveL", "MoveC")
+              and (not seam or labels is None or labels.get(m.number, "path").startswith(("path", "risk")))]
+        if seam and labels is not None:
+            ks = [k for k in ks if labels.get(traj.moves[k].number) != "path entry"]
         idx = np.flatnonzero(np.isin(move, ks))
         if not len(idx):
             continue
-        d = _distances(np.asarray(T_U_F)[idx, :3, 3], _curve_points(p))
+        T = np.asarray(T_U_F)[idx] @ T_F_T if seam else np.asarray(T_U_F)[idx]
+        arc: list = []
+        d = _distances(T[:, :3, 3], _curve_points(p), arc)
         i = int(np.argmax(d))
+        axis = _axis_error(p, T, arc[0]) if seam else 0.0
         out.append(PathDeviation(p.name, float(d[i]), int(idx[i]), cell.config.path.chord_tol_mm / 1000.0,
-                                 traj.moves[ks[0]].t0, traj.moves[ks[-1]].t1, len(ks), _stops(traj, move, ks)))
+                                 traj.moves[ks[0]].t0, traj.moves[ks[-1]].t1, len(ks), _stops(traj, move, ks),
+                                 p.kind, axis))
     return out

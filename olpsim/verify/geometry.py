@@ -10,7 +10,9 @@ solid) is replaced by a conservative one with fewer (:func:`reduce_hull`), so
 that no piece depends on how finely the solid was tessellated.
 
 Body names, shared by the checks, the replay and the report:
-``robot/<link>``, ``tool``, ``part/<name>``, ``obstacle/<name>``, ``pedestal/<name>``.
+``robot/<link>``, ``tool``, ``tool/tip``, ``part/<name>``, ``obstacle/<name>``, ``pedestal/<name>``.
+The tool's tip (``tool/tip``) is the pieces of the tool that lie within cell.toml ``[process] tip_mm``
+of the TCP (the wire of a torch): the process may touch its seam's faces with it (:func:`tool_split`).
 """
 
 from __future__ import annotations
@@ -155,6 +157,21 @@ def robot_body(link: str) -> str:
 
 
 TOOL = "tool"
+TOOL_TIP = "tool/tip"
+
+
+def tool_split(pieces, T_F_T: np.ndarray, tip: float) -> tuple[tuple, tuple]:
+    """``(body, tip)``: the tool's convex pieces (in {F}) split by whether a piece lies wholly within
+    ``tip`` (m) of the TCP along the tool axis (the TCP's z: no vertex more than ``tip`` behind the
+    TCP); with ``tip`` 0 the tip is empty."""
+    T = np.asarray(T_F_T, float)
+    body: list = []
+    tips: list = []
+    for pc in pieces:
+        behind = -((np.asarray(pc.vertices) - T[:3, 3]) @ T[:3, 2])  # how far behind the TCP, along its z
+        near = tip > 0 and float(behind.max()) <= tip + 1e-9
+        (tips if near else body).append(pc)
+    return tuple(body), tuple(tips)
 
 
 def part_body(name: str) -> str:

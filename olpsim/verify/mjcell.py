@@ -59,7 +59,7 @@ import numpy as np
 from .. import conventions as cv
 from .. import spatial as sp
 from ..robot.mj_model import add_robot
-from .geometry import TOOL, convex_pieces, obstacle_body, part_body, pedestal_body, robot_body
+from .geometry import TOOL, TOOL_TIP, convex_pieces, obstacle_body, part_body, pedestal_body, robot_body, tool_split
 
 ROBOT, TOOL_BIT, CELL, PART, CARRIED = 1, 2, 4, 8, 16
 AFFINITY = {
@@ -173,8 +173,12 @@ def build_cell_model(cell, spec, *, clearance: float | None = None, timestep: fl
         r2 = 0.4 * 0.05**2 * tcfg.mass_kg  # a 5 cm solid ball: the inertia barely matters here
         tool.fullinertia = [r2, r2, r2, 0.0, 0.0, 0.0]
         tool.explicitinertial = True
-    tool_geoms = _add_pieces(mspec, tool, TOOL, convex_pieces(cell.tool), None, "tool", half,
-                             (0.3, 0.3, 0.8, 1.0))
+    body_pieces, tip_pieces = tool_split(convex_pieces(cell.tool), cell.config.tool.T_F_T,
+                                         cell.config.process.tip_mm / 1000.0)
+    tool_geoms = _add_pieces(mspec, tool, TOOL, body_pieces, None, "tool", half, (0.3, 0.3, 0.8, 1.0))
+    if tip_pieces:  # the process tip: a body of its own, welded to the tool, so a seam may allow its touch
+        tip = tool.add_body(name=TOOL_TIP)
+        tool_geoms += _add_pieces(mspec, tip, TOOL_TIP, tip_pieces, None, "tool", half, (0.8, 0.6, 0.2, 1.0))
 
     static_geoms: list[str] = []
     base_name = prefix + spec.base_link

@@ -338,7 +338,7 @@ def _replay(cell, spec, traj, attachments, *, timestep, clearance, touch, allow,
     geom_body = cm.geom_body
     names = cm.body_names
     body_ok = np.array([bool(nm) and nm != "olpsim/off" for nm in names])
-    on_robot = np.array([nm.startswith("robot/") or nm == "tool" for nm in names])
+    on_robot = np.array([nm.startswith(("robot/", "tool/")) or nm == "tool" for nm in names])
     windows = [(str(a.a), str(a.b), float(a.t0), float(a.t1)) for a in allow]
 
     def allowed(b1: int, b2: int, t: float) -> bool:

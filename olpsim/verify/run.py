@@ -30,6 +30,7 @@ from .clearance import clearance_profile
 from .collide import Allowance, CellGeometry, cell_geometry, check_collisions
 from .deviation import path_deviations
 from .linear_ends import linear_end_findings
+from .process import seam_allowances
 from .report import MoveRow, Report
 from .speed import too_fast
 from .trajectory import Attachment, MoveTiming, Trajectory, lever_arms, time_program
@@ -175,7 +176,8 @@ def _allowances(solved, traj, atts) -> list[Allowance]:
         if part is None or not mv:
             continue
         t0, t1 = min(m.t0 for m in mv), max(m.t1 for m in mv)
-        out += [Allowance(g.TOOL, g.part_body(part), t0, t1), Allowance(g.part_body(part), "*", t0, t1)]
+        out += [Allowance(tool, g.part_body(part), t0, t1) for tool in (g.TOOL, g.TOOL_TIP)]
+        out.append(Allowance(g.part_body(part), "*", t0, t1))
     return out
 
 
@@ -233,6 +235,8 @@ def verify(solved: SolvedProgram, cell: Cell, spec: RobotSpec | None = None, *, 
                                                           cfg.tool.grasp_tolerance_mm / 1000.0)
         notes += more
         allow = _allowances(solved, traj, atts)
+        seam_allow, more = seam_allowances(cell, geo, solved, traj)
+        allow, notes = allow + seam_allow, notes + more
         contacts = check_collisions(geo, np.asarray(traj.t), np.asarray(traj.move), link_poses, T_U_F,
                                     part_poses, carried, clearance, allow, group=ctx.source,
                                     step_bound=max_step)
@@ -252,7 +256,7 @@ def verify(solved: SolvedProgram, cell: Cell, spec: RobotSpec | None = None, *, 
             link_poses, T_U_F = fk_all(kin, np.asarray(T_U_M), np.asarray(traj.q), links)
             profile = clearance_profile(geo, np.asarray(traj.t), link_poses, T_U_F, part_poses, carried,
                                         clearance, allow)
-        paths = tuple(path_deviations(cell, traj, T_U_F))
+        paths = tuple(path_deviations(cell, traj, T_U_F, {m.number: m.instruction.label for m in solved.motions}))
         findings += _deviation_findings(paths, traj)
     else:
         atts, contacts, profile, paths = [], (), None, ()

@@ -1,0 +1,92 @@
+"""Build examples/tjoint_weld/cell.step with FreeCAD: a T-joint of two plates, welded along both sides.
+
+    freecadcmd tools/make_tjoint_weld.py      # Debian: apt-get install freecad-python3
+
+The cell (mm; an ABB IRB 120 at the origin): a table, a base plate on it, a web plate standing on the
+base plate, and the two fillet seams where they meet, each an ``App::Part`` (``seam_1``, ``seam_2``)
+holding one ``Part::Line`` drawn on the joint line. ``seam_1`` runs along +X on the -Y side of the
+web, ``seam_3`` back along -X on its +Y side (a seam runs the way its first edge is drawn). ``step_2``
+between them is the torch as a tool model (a body, a nozzle, the wire sticking out 15 mm, and a
+vertex where it meets the flange), held over the web on the way from one side to the other. The file
+is committed; this script is how it was made (FreeCAD's own STEP exporter, as a user's cell is written).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import FreeCAD as App  # noqa: N813
+import Import
+import Part  # noqa: F401  (registers the Part workbench's object types)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(HERE, "..", "examples", "tjoint_weld", "cell.step")
+DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
+X0, X1 = 300.0, 460.0  # the plates' extent along X
+TOP = 158.0  # the base plate's top face (the table's top at 150, the plate 8 mm thick)
+WEB = 4.0  # half the web's thickness
+
+
+def _obj(doc, kind: str, label: str):
+    o = doc.addObject(kind, label)
+    o.Label = label
+    return o
+
+
+def box(doc, label: str, size, at):
+    b = _obj(doc, "Part::Box", label)
+    b.Length, b.Width, b.Height = size
+    b.Placement = App.Placement(App.Vector(*at), App.Rotation())
+    return b
+
+
+def seam(doc, label: str, a, b):
+    part = _obj(doc, "App::Part", label)
+    line = _obj(doc, "Part::Line", f"{label}_line")
+    line.X1, line.Y1, line.Z1 = a
+    line.X2, line.Y2, line.Z2 = b
+    part.addObject(line)
+    return part
+
+
+def torch(doc, label: str, at):
+    """The torch along its local +Z (flange -> tip): body to 95 mm, nozzle to 105 mm, wire to 120 mm
+    (the TCP, cell.toml [tool] xyz_mm); its work point (the flange) at its origin."""
+    part = _obj(doc, "App::Part", label)
+    body = _obj(doc, "Part::Cylinder", f"{label}_body")
+    body.Radius, body.Height = 12, 95
+    nozzle = _obj(doc, "Part::Cone", f"{label}_nozzle")
+    nozzle.Radius1, nozzle.Radius2, nozzle.Height = 12, 6, 10
+    nozzle.Placement = App.Placement(App.Vector(0, 0, 95), App.Rotation())
+    wire = _obj(doc, "Part::Cylinder", f"{label}_wire")
+    wire.Radius, wire.Height = 0.5, 15
+    wire.Placement = App.Placement(App.Vector(0, 0, 105), App.Rotation())
+    point = _obj(doc, "Part::Vertex", f"{label}_point")
+    for o in (body, nozzle, wire, point):
+        part.addObject(o)
+    part.Placement = App.Placement(App.Vector(*at), DOWN)
+    return part
+
+
+def main() -> int:
+    doc = App.newDocument("tjoint_weld")
+    objs = [
+        box(doc, "table", (300, 300, 150), (230, -150, 0)),
+        box(doc, "base_plate", (X1 - X0, 120, 8), (X0, -60, TOP - 8)),
+        box(doc, "web_plate", (X1 - X0, 2 * WEB, 60), (X0, -WEB, TOP)),
+        seam(doc, "seam_1", (X0, -WEB, TOP), (X1, -WEB, TOP)),
+        torch(doc, "step_2", (380, 0, 420)),
+        seam(doc, "seam_3", (X1, WEB, TOP), (X0, WEB, TOP)),
+    ]
+    doc.recompute()
+    Import.export(objs, OUT)
+    App.closeDocument(doc.Name)
+    print(f"{OUT}: {os.path.getsize(OUT)} bytes")
+    return 0
+
+
+if __name__ == "__main__" or True:  # freecadcmd runs the script with __name__ set to the file's
+    rc = main()
+    if __name__ == "__main__":
+        sys.exit(rc)

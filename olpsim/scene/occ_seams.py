@@ -1,7 +1,7 @@
 """The faces of the cell's solids that meet along a ``seam_*`` (read in the reader's child, with OCP).
 
 A seam is drawn as separate edges on the joint line, so it shares no topology with the solids: its
-faces are found by geometry (docs/cad-step.md §6). At points of every seam edge at most ``step``
+faces are found by geometry (docs/cad-step.md §7). At points of every seam edge at most ``step``
 apart (none at an edge's ends, where a third face may meet), each face of another component's solids
 that the point lies on (within :data:`ON_FACE`) is a candidate; it is a face *of the joint* when the
 point lies on its open side: a point of the face beside the seam, ``PROBE`` away across the face,

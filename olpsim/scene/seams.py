@@ -1,5 +1,5 @@
 """A ``seam_*`` as a path of torch poses: the bisector of the two faces that meet along it (README.md,
-"CAD naming rules"; docs/cad-step.md §6).
+"CAD naming rules"; docs/cad-step.md §7).
 
 At every sample the reader's child found (:mod:`.occ_seams`), the two faces of the joint give the
 torch: its axis (the TCP's +Z, flange -> tip) along ``-(n1 + n2)``, into the joint; its x axis along

@@ -7,7 +7,7 @@ trajectory: the flange position of every sample of the path's motions against th
 curve (lines and arcs in closed form, B-splines by their exact evaluation on a grid fine
 enough that its own error is far below the tolerance), the largest distance per path.
 
-A seam's curve is the TCP's path (docs/cad-step.md §6): there the TCP is measured, over the seam's
+A seam's curve is the TCP's path (docs/cad-step.md §7): there the TCP is measured, over the seam's
 own motions (not its approach, entry and retract), and so is the torch axis (the TCP's z) against
 the axis the faces give at that point of the seam (the bisector of their normals, turned by the
 work and travel angles of cell.toml ``[process]``), the largest angle per seam.

@@ -1,4 +1,4 @@
-"""The contact a process makes by design: a seam's torch tip on the faces of its joint (docs/cad-step.md §6).
+"""The contact a process makes by design: a seam's torch tip on the faces of its joint (docs/cad-step.md §7).
 
 While the torch runs a seam (from the start of its entry to the end of its retract), the tool's tip
 (``tool/tip``: its pieces within cell.toml ``[process] tip_mm`` of the TCP, :func:`.geometry.tool_split`)

@@ -1,0 +1,181 @@
+"""Issue 33: ``seam_<n>``: the torch on the bisector of the two faces that meet along an edge chain,
+the TCP on the CAD edge, the tip allowed to touch its seam's faces, and the refusals."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from olpsim import spatial as sp
+from olpsim.errors import InputError
+from olpsim.pipeline import check
+from olpsim.plan import ir
+from olpsim.scene import load_cell
+from olpsim.scene import step_writer as sw
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "tjoint_weld"
+TOOL = '[tool]\nxyz_mm = [0, 0, 120]\n'
+
+
+def _example(tmp: Path, process: str = "[process]\ntip_mm = 15\n") -> Path:
+    """The example's STEP file (FreeCAD's) with a cell.toml of the test's own."""
+    d = tmp / "tjoint"
+    d.mkdir()
+    shutil.copy(EXAMPLE / "cell.step", d / "cell.step")
+    (d / "cell.toml").write_text('robot = "abb_irb120"\n[motion]\napproach_mm = 60\nretract_mm = 60\n'
+                                 f'{TOOL}{process}')
+    return d
+
+
+def _plates(tmp: Path, seam, web: bool = True, base_at=(300, -60, 150), web_at=(300, -4, 158),
+            base=(160, 120, 8), web_size=(160, 8, 60)) -> Path:
+    """A T-joint written by OCCT: a base plate, a web on it (unless ``web`` is False), one seam_1."""
+    d = tmp / "cell"
+    d.mkdir()
+    w = sw.StepWriter("plates")
+    w.add("base_plate", w.part("base", sw.box(*base, base_at)))
+    if web:
+        w.add("web_plate", w.part("web", sw.box(*web_size, web_at)))
+    w.add("seam_1", w.part("joint", sw.compound(sw.line(*seam))))
+    w.write(d / "cell.step")
+    (d / "cell.toml").write_text(f'robot = "abb_irb120"\n{TOOL}')
+    return d
+
+
+def _axis(n1, n2) -> np.ndarray:
+    b = np.asarray(n1, float) + np.asarray(n2, float)
+    return -b / np.linalg.norm(b)
+
+
+def _deg(a, b) -> float:
+    return float(np.degrees(np.arccos(np.clip(np.dot(a, b) / np.linalg.norm(a) / np.linalg.norm(b), -1, 1))))
+
+
+def _on_line(p, a, b) -> float:
+    a, b, p = (np.asarray(v, float) for v in (a, b, p))
+    t = np.clip((p - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+    return float(np.linalg.norm(a + t * (b - a) - p))
+
+
+# the example's joint lines (m) and the outward normals of the faces that meet along them
+SEAM_1 = ((0.300, -0.004, 0.158), (0.460, -0.004, 0.158), (0, 0, 1), (0, -1, 0))
+SEAM_3 = ((0.460, 0.004, 0.158), (0.300, 0.004, 0.158), (0, 0, 1), (0, 1, 0))
+
+
+def test_torch_axis_on_the_bisector_and_targets_on_the_edge(tmp_path):
+    cell = load_cell(_example(tmp_path))
+    seams = {p.name: p for p in cell.paths if p.kind == "seam"}
+    assert sorted(seams) == ["seam_1", "seam_3"]
+    from olpsim.pipeline import plan
+
+    program = plan(cell)
+    for name, (a, b, n1, n2) in (("seam_1", SEAM_1), ("seam_3", SEAM_3)):
+        moves = [m for m in ir.flatten(program.instructions)
+                 if isinstance(m, ir.MOTIONS) and m.source == name and m.label in ("path entry", "path")]
+        assert moves, name
+        for m in moves:
+            T_U_T = m.target.T_B_T  # the base frame is {U}: the robot stands at the origin
+            assert _on_line(T_U_T[:3, 3], a, b) < 1e-5, name  # within 0.01 mm of the edge
+            assert _deg(T_U_T[:3, 2], _axis(n1, n2)) < 0.1, name
+            assert _deg(T_U_T[:3, 0], np.subtract(b, a)) < 0.1, name  # x along the travel direction
+        assert moves[-1].target.T_B_T[:3, 3] == pytest.approx(b, abs=1e-8)  # run as drawn, to its end
+        assert {Path(f).name for f in seams[name].faces} == {"base_plate", "web_plate"}
+
+
+def test_work_and_travel_angles_turn_the_torch(tmp_path):
+    cell = load_cell(_example(tmp_path, "[process]\nwork_angle_deg = 15\ntravel_angle_deg = -10\n"))
+    seam = next(p for p in cell.paths if p.name == "seam_1")
+    a, b, n1, n2 = SEAM_1
+    z = seam.orients[0].T_U_T[:3, 2]
+    travel = np.subtract(b, a) / np.linalg.norm(np.subtract(b, a))
+    # drag: the tip trails the travel direction by 10 deg
+    assert float(np.degrees(np.arcsin(z @ travel))) == pytest.approx(-10.0, abs=1e-6)
+    # the work angle: 15 deg about the travel direction, right-handed, from the bisector
+    z0 = _axis(n1, n2)
+    in_plane = z - (z @ travel) * travel
+    turned = np.degrees(np.arctan2(np.cross(z0, in_plane) @ travel, z0 @ in_plane))
+    assert turned == pytest.approx(15.0, abs=1e-6)
+
+
+def test_verified_tcp_and_axis_against_the_cad_edge(tmp_path):
+    cell = load_cell(_example(tmp_path))
+    report = check(cell, replay=False)
+    assert report.ok, report.text()
+    seams = {p.name: p for p in report.paths}
+    for name in ("seam_1", "seam_3"):
+        p = seams[name]
+        assert p.kind == "seam"
+        assert p.deviation < 1e-5  # the TCP within 0.01 mm of the CAD edge over the verified samples
+        assert np.degrees(p.axis_error) < 0.1
+    text = report.text()
+    assert "seam_1: the tool's tip" in text and "may touch base_plate and web_plate" in text
+    js = report.to_json()
+    assert {p["name"]: p.get("kind") for p in js["paths"]} == {"seam_1": "seam", "seam_3": "seam"}
+
+
+def test_without_the_tip_allowance_the_wire_collides(tmp_path):
+    """The wire touches the plates by design; with tip_mm = 0 nothing may touch, and that contact fails."""
+    cell = load_cell(_example(tmp_path, ""))
+    report = check(cell, replay=False)
+    assert not report.ok
+    hits = [f for f in report.findings if f.kind.value == "collision"]
+    assert hits and all(f.source in ("seam_1", "seam_3") for f in hits)
+    assert {b for f in hits for b in f.bodies} >= {"tool", "obstacle/base_plate"}
+
+
+def test_the_tip_may_touch_only_its_seams_faces(tmp_path):
+    """A little block in the wire's way, 8 mm from the joint: not a face of the seam, so a collision."""
+    d = tmp_path / "post"
+    d.mkdir()
+    w = sw.StepWriter("plates")
+    w.add("base_plate", w.part("base", sw.box(160, 120, 8, (300, -60, 150))))
+    w.add("web_plate", w.part("web", sw.box(160, 8, 60, (300, -4, 158))))
+    w.add("seam_1", w.part("joint", sw.compound(sw.line((300, -4, 158), (460, -4, 158)))))
+    w.add("post", w.part("post", sw.box(2, 2, 2, (379, -12, 164))))  # the wire's axis passes (380, -11, 165)
+    torch = w.part("torch", sw.compound(sw.cylinder(12, 100), sw.cylinder(0.5, 20, (0, 0, 100)),
+                                        sw.vertex((0, 0, 0))))
+    w.add("step_2", torch, sp.pose(sp.rot_y(np.pi), (380, 0, 420)))
+    w.write(d / "cell.step")
+    (d / "cell.toml").write_text('robot = "abb_irb120"\n[motion]\napproach_mm = 60\nretract_mm = 60\n'
+                                 f'{TOOL}[process]\ntip_mm = 20\n')
+    report = check(load_cell(d / "cell.step"), replay=False)
+    assert not report.ok
+    posts = [f for f in report.findings if "obstacle/post" in f.bodies]
+    assert posts and all(f.source == "seam_1" for f in posts)
+    assert not [f for f in report.findings if "obstacle/web_plate" in f.bodies]
+
+
+def test_unreachable_torch_axis_fails_naming_the_seam(tmp_path):
+    """A wall facing away from the robot near the end of its reach: the joint's position is in reach,
+    but the torch must point back at the robot from beyond it."""
+    seam = ((480, -60, 158), (480, 60, 158))
+    d = _plates(tmp_path, seam, base_at=(472, -60, 150), base=(100, 120, 8), web_at=(472, -60, 158),
+                web_size=(8, 120, 60))
+    cell = load_cell(d / "cell.step")
+    z = next(p for p in cell.paths if p.name == "seam_1").orients[0].T_U_T[:3, 2]
+    assert _deg(z, _axis((0, 0, 1), (1, 0, 0))) < 0.1
+    report = check(cell, replay=False)
+    assert not report.ok
+    assert report.findings and any(f.source == "seam_1" for f in report.findings)
+    assert "seam_1" in report.text()
+
+
+@pytest.mark.parametrize("seam,web,why", [
+    (((320, 0, 158), (440, 0, 158)), False, "no two faces"),  # on the base plate's top: one face
+    (((320, -30, 170), (440, -30, 170)), True, "no two faces"),  # in the air beside the web
+])
+def test_a_seam_without_two_faces_is_refused(tmp_path, seam, web, why):
+    d = _plates(tmp_path, seam, web=web)
+    with pytest.raises(InputError) as e:
+        load_cell(d / "cell.step")
+    assert "seam_1" in str(e.value) and why in str(e.value)
+    r = subprocess.run([sys.executable, "-m", "olpsim", "plan", str(d)], capture_output=True, text=True,
+                       cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    assert r.returncode == 2, r.stderr
+    assert "seam_1" in r.stderr and r.stdout == ""

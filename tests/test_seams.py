@@ -162,7 +162,7 @@ def test_unreachable_torch_axis_fails_naming_the_seam(tmp_path):
     assert _deg(z, _axis((0, 0, 1), (1, 0, 0))) < 0.1
     report = check(cell, replay=False)
     assert not report.ok
-    assert report.findings and any(f.source == "seam_1" for f in report.findings)
+    assert any(f.source == "seam_1" and f.kind.value == "unreachable" for f in report.findings)
     assert "seam_1" in report.text()
 
 
@@ -179,3 +179,34 @@ def test_a_seam_without_two_faces_is_refused(tmp_path, seam, web, why):
                        cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert r.returncode == 2, r.stderr
     assert "seam_1" in r.stderr and r.stdout == ""
+
+
+def test_where_the_faces_change_the_orientation_is_interpolated(tmp_path):
+    """A seam around a block's corner (two edges, each along another side face): the torch turns from
+    one bisector to the other between the two last samples, by SLERP, refined by the risk rule."""
+    d = tmp_path / "corner"
+    d.mkdir()
+    w = sw.StepWriter("corner")
+    w.add("base_plate", w.part("base", sw.box(160, 120, 8, (300, -60, 150))))
+    w.add("block", w.part("block", sw.box(80, 40, 40, (340, -20, 158))))
+    w.add("seam_1", w.part("joint", sw.compound(sw.line((340, -20, 158), (420, -20, 158)),
+                                                 sw.line((420, -20, 158), (420, 20, 158)))))
+    w.write(d / "cell.step")
+    (d / "cell.toml").write_text(f'robot = "abb_irb120"\n{TOOL}')
+    cell = load_cell(d / "cell.step")
+    seam = cell.paths[0]
+    first, last = seam.orients[0].T_U_T, seam.orients[-1].T_U_T
+    assert _deg(first[:3, 2], _axis((0, 0, 1), (0, -1, 0))) < 0.1
+    assert _deg(last[:3, 2], _axis((0, 0, 1), (1, 0, 0))) < 0.1
+    assert len(seam.orients) == 4  # held on each side, turning between the samples beside the corner
+    from olpsim.pipeline import plan
+
+    moves = [m for m in ir.flatten(plan(cell).instructions)
+             if isinstance(m, ir.MOTIONS) and m.source == "seam_1" and m.label not in ("approach", "retract")]
+    for m in moves:
+        assert min(_on_line(m.target.T_B_T[:3, 3], (0.340, -0.020, 0.158), (0.420, -0.020, 0.158)),
+                   _on_line(m.target.T_B_T[:3, 3], (0.420, -0.020, 0.158), (0.420, 0.020, 0.158))) < 1e-5
+    turns = [np.degrees(sp.angle_between(a.target.T_B_T[:3, :3], b.target.T_B_T[:3, :3]))
+             for a, b in zip(moves, moves[1:], strict=False)]
+    assert max(turns) <= cell.config.risk.step_deg + 1e-6  # no jump: the turn is interpolated finely
+    assert sum(turns) > 80.0

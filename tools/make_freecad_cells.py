@@ -33,18 +33,16 @@ import os
 import sys
 
 import FreeCAD as App  # noqa: N813
-import Import
 import Part  # noqa: F401  (registers the Part workbench's object types)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from _freecadkit import box, export  # noqa: E402
+from _freecadkit import obj as _obj  # noqa: E402
+
 OUT = os.path.join(HERE, "..", "tests", "fixtures", "freecad")
 DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
-
-
-def _obj(doc, kind: str, label: str):
-    o = doc.addObject(kind, label.replace(" ", "_").replace(":", "_").replace("-", "_").replace(".", "_"))
-    o.Label = label
-    return o
 
 
 def tool_model(doc, label: str, at, body_label: str | None = None, rot=DOWN):
@@ -65,13 +63,6 @@ def frame(doc, label: str, at, angle_deg: float = 0.0):
     part.addObject(marker)
     part.Placement = App.Placement(App.Vector(*at), App.Rotation(App.Vector(0, 0, 1), angle_deg))
     return part
-
-
-def box(doc, label: str, size, at):
-    b = _obj(doc, "Part::Box", label)
-    b.Length, b.Width, b.Height = size
-    b.Placement = App.Placement(App.Vector(*at), App.Rotation())
-    return b
 
 
 def parts_and_bodies(doc):
@@ -134,13 +125,7 @@ CELLS = {"parts_and_bodies": parts_and_bodies, "fixture": fixture, "two_fixtures
 def main() -> int:
     os.makedirs(OUT, exist_ok=True)
     for name, build in CELLS.items():
-        doc = App.newDocument(name)
-        objs = build(doc)
-        doc.recompute()
-        path = os.path.join(OUT, f"{name}.step")
-        Import.export(objs, path)
-        App.closeDocument(doc.Name)
-        print(f"{path}: {os.path.getsize(path)} bytes")
+        export(name, build, os.path.join(OUT, f"{name}.step"))
     return 0
 
 

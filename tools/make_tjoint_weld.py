@@ -17,10 +17,13 @@ import os
 import sys
 
 import FreeCAD as App  # noqa: N813
-import Import
 import Part  # noqa: F401  (registers the Part workbench's object types)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from _freecadkit import box, export, obj  # noqa: E402
+
 OUT = os.path.join(HERE, "..", "examples", "tjoint_weld", "cell.step")
 DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
 X0, X1 = 300.0, 460.0  # the plates' extent along X
@@ -28,22 +31,9 @@ TOP = 158.0  # the base plate's top face (the table's top at 150, the plate 8 mm
 WEB = 4.0  # half the web's thickness
 
 
-def _obj(doc, kind: str, label: str):
-    o = doc.addObject(kind, label)
-    o.Label = label
-    return o
-
-
-def box(doc, label: str, size, at):
-    b = _obj(doc, "Part::Box", label)
-    b.Length, b.Width, b.Height = size
-    b.Placement = App.Placement(App.Vector(*at), App.Rotation())
-    return b
-
-
 def seam(doc, label: str, a, b):
-    part = _obj(doc, "App::Part", label)
-    line = _obj(doc, "Part::Line", f"{label}_line")
+    part = obj(doc, "App::Part", label)
+    line = obj(doc, "Part::Line", f"{label}_line")
     line.X1, line.Y1, line.Z1 = a
     line.X2, line.Y2, line.Z2 = b
     part.addObject(line)
@@ -53,25 +43,24 @@ def seam(doc, label: str, a, b):
 def torch(doc, label: str, at):
     """The torch along its local +Z (flange -> tip): body to 95 mm, nozzle to 105 mm, wire to 120 mm
     (the TCP, cell.toml [tool] xyz_mm); its work point (the flange) at its origin."""
-    part = _obj(doc, "App::Part", label)
-    body = _obj(doc, "Part::Cylinder", f"{label}_body")
+    part = obj(doc, "App::Part", label)
+    body = obj(doc, "Part::Cylinder", f"{label}_body")
     body.Radius, body.Height = 12, 95
-    nozzle = _obj(doc, "Part::Cone", f"{label}_nozzle")
+    nozzle = obj(doc, "Part::Cone", f"{label}_nozzle")
     nozzle.Radius1, nozzle.Radius2, nozzle.Height = 12, 6, 10
     nozzle.Placement = App.Placement(App.Vector(0, 0, 95), App.Rotation())
-    wire = _obj(doc, "Part::Cylinder", f"{label}_wire")
+    wire = obj(doc, "Part::Cylinder", f"{label}_wire")
     wire.Radius, wire.Height = 0.5, 15
     wire.Placement = App.Placement(App.Vector(0, 0, 105), App.Rotation())
-    point = _obj(doc, "Part::Vertex", f"{label}_point")
+    point = obj(doc, "Part::Vertex", f"{label}_point")
     for o in (body, nozzle, wire, point):
         part.addObject(o)
     part.Placement = App.Placement(App.Vector(*at), DOWN)
     return part
 
 
-def main() -> int:
-    doc = App.newDocument("tjoint_weld")
-    objs = [
+def cell(doc) -> list:
+    return [
         box(doc, "table", (300, 300, 150), (230, -150, 0)),
         box(doc, "base_plate", (X1 - X0, 120, 8), (X0, -60, TOP - 8)),
         box(doc, "web_plate", (X1 - X0, 2 * WEB, 60), (X0, -WEB, TOP)),
@@ -79,10 +68,10 @@ def main() -> int:
         torch(doc, "step_2", (380, 0, 420)),
         seam(doc, "seam_3", (X1, WEB, TOP), (X0, WEB, TOP)),
     ]
-    doc.recompute()
-    Import.export(objs, OUT)
-    App.closeDocument(doc.Name)
-    print(f"{OUT}: {os.path.getsize(OUT)} bytes")
+
+
+def main() -> int:
+    export("tjoint_weld", cell, OUT)
     return 0
 
 

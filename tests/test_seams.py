@@ -210,3 +210,16 @@ def test_where_the_faces_change_the_orientation_is_interpolated(tmp_path):
              for a, b in zip(moves, moves[1:], strict=False)]
     assert max(turns) <= cell.config.risk.step_deg + 1e-6  # no jump: the turn is interpolated finely
     assert sum(turns) > 80.0
+
+
+@pytest.mark.parametrize("robot,files", [("abb_irb120", ["TJOINT.mod"]), ("kuka_kr6_r900", ["TJOINT.dat", "TJOINT.src"])])
+def test_the_example_verifies_and_emits(robot, files):
+    from olpsim import pipeline
+
+    cell = pipeline.read(EXAMPLE, robot)
+    report = pipeline.check(cell, replay=False)
+    assert report.ok, report.text()
+    out = pipeline.emit(report, cell)
+    assert sorted(out) == files
+    text = "".join(out.values())
+    assert "seam_1" in text and "seam_3" in text  # the moves name their CAD source

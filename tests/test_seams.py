@@ -212,7 +212,8 @@ def test_where_the_faces_change_the_orientation_is_interpolated(tmp_path):
     assert sum(turns) > 80.0
 
 
-@pytest.mark.parametrize("robot,files", [("abb_irb120", ["TJOINT.mod"]), ("kuka_kr6_r900", ["TJOINT.dat", "TJOINT.src"])])
+@pytest.mark.parametrize("robot,files", [("abb_irb120", ["TJOINT.mod"]),
+                                         ("kuka_kr6_r900", ["TJOINT.dat", "TJOINT.src"])])
 def test_the_example_verifies_and_emits(robot, files):
     from olpsim import pipeline
 

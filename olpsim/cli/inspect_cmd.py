@@ -37,7 +37,7 @@ def cell_to_json(cell) -> dict:
         "vias": [{"name": v.name, "before": v.number, "k": v.index, "frame": v.frame, **_pose(v.T_U_T)}
                  for v in cell.vias],
         "paths": [{"name": p.name, "number": p.number, "ops": p.ops,
-                   **({"kind": "seam", "faces": list(p.faces)} if p.kind == "seam" else {}),
+                   **({"kind": p.kind, "faces": list(p.faces)} if p.process else {}),
                    "segments": [{"kind": g.kind, "start_mm": g.start * 1000.0, "end_mm": g.end * 1000.0,
                                  "length_mm": g.length * 1000.0} for g in p.segments]}
                   for p in cell.paths],
@@ -85,14 +85,14 @@ def _print_text(cell, j: dict) -> None:
         held = f"  in {v['frame']}" if v["frame"] else ""
         print(f"via {v['before']:<3}     {v['name']}  before {v['before']}, #{v['k']}  target {_xyzq(v)}{held}")
     for p, cp in zip(j["paths"], cell.paths, strict=True):
-        seam = cp.kind == "seam"
+        seam = cp.process
         print(f"{cp.kind} {p['number']:<3}    {p['name']}  ops {p['ops'] or '-'}  {len(p['segments'])} segment(s), "
               f"{num(cp.length * 1000.0, 1)} mm{' closed' if cp.closed else ''}, "
               + (f"on the faces of {' and '.join(cp.faces)}" if seam else f"{len(cp.orients)} orient model(s)"))
         for o in cp.orients:
             if seam:  # the torch axis (the TCP's z) where the orientation changes
                 z = o.T_U_T[:3, 2]
-                print(f"              torch at {num(o.s * 1000.0, 1)} mm: axis {' '.join(num(v, 4) for v in z)}")
+                print(f"              tool at {num(o.s * 1000.0, 1)} mm: axis {' '.join(num(v, 4) for v in z)}")
             else:
                 print(f"              orient {o.name} at {num(o.s * 1000.0, 1)} mm")
         for g in p["segments"]:

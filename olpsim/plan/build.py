@@ -165,7 +165,7 @@ class _Builder:
         # A seam's curve is the TCP's (the torch tip runs on the joint line), and it runs as drawn.
         T_T_F = sp.inv(self.T_F_T)
         frame = p.frame or self.default
-        seam = p.kind == "seam"
+        seam = p.process  # a seam_* or surface_*: the curve is the process's, at the TCP (and its stand-off)
         self.vias(p.number)  # before the nearest-end choice: the path is entered from the last via
         here = (self.prev @ T_T_F)[:3, 3]
         nearer_end = np.linalg.norm(np.asarray(p.end) - here) < np.linalg.norm(np.asarray(p.start) - here)
@@ -182,7 +182,7 @@ class _Builder:
             """The TCP pose in {U} where the flange (a seam's TCP) is at ``point_U`` on the curve."""
             R_U_F = sp.quat_to_matrix(_orientation(stations, s_global))
             if seam:
-                point_U = point_U - R_U_F @ self.T_F_T[:3, 3]
+                point_U = point_U - R_U_F @ self.T_F_T[:3, 3] - p.standoff * (R_U_F @ self.T_F_T[:3, 2])
             return sp.pose(R_U_F, point_U) @ self.T_F_T
 
         tol = self.cfg.path.chord_tol_mm / 1000.0

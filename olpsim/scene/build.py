@@ -149,7 +149,7 @@ def _freecad_copies(by_kind: dict[str, list[tuple[Role, Node]]]) -> None:
     both, as two decorations of one name (``step_3:1``, ``step_3:2``) are. FreeCAD labels a copy with the
     original's label followed by three digits (``step_3`` -> ``step_3001``, as the copy itself or, in
     FreeCAD 0.20, which numbers the copy of ``step_3`` ``step_004``, as its bodies: ``step_3_body001``)."""
-    for kind in ("step", "path", "seam", "via"):
+    for kind in ("step", "path", "seam", "surface", "via"):
         found = by_kind[kind]
         owner: dict[str, tuple[Role, Node]] = {}  # a name (the component's, or its geometry's) -> its component
         for r, n in found:
@@ -189,7 +189,7 @@ def _reading_notes(by_kind: dict[str, list[tuple[Role, Node]]], cfg: CellConfig)
             notes.append(f"{node.path}: robot_base holds no geometry, so the robot is mounted at the component's "
                          "origin and axes (its placement), with no pedestal to check for collisions")
     grasps = {op.letter for op in cfg.operations if op.kind == "grasp"}
-    if not any(set(r.ops) & grasps for r, _ in by_kind["step"] + by_kind["path"] + by_kind["seam"]):
+    if not any(set(r.ops) & grasps for k in ("step", "path", "seam", "surface") for r, _ in by_kind[k]):
         notes += [f"{node.path}: {role.name} is read as a workpiece by the naming rule part_<name> (what grasp "
                   "operations pick up), though no step or path of the cell grasps; rename it if it is a fixed "
                   "component" for role, node in by_kind["part"]]
@@ -299,15 +299,15 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
     for root in sf.roots:
         col.visit(root, "")
     by_kind: dict[str, list[tuple[Role, Node]]] = {k: [] for k in
-                                                   ("step", "path", "seam", "via", "orient", "frame", "robot_base",
-                                                    "risk", "part")}
+                                                   ("step", "path", "seam", "surface", "via", "orient", "frame",
+                                                    "robot_base", "risk", "part")}
     held: dict[int, str] = {}  # id(node) -> the frame that holds it
     for role, node, holder in col.entities:
         by_kind[role.kind].append((role, node))
         held[id(node)] = holder
     if freecad:
         _freecad_copies(by_kind)
-    _unique([(r.number, n, r.name) for r, n in by_kind["step"] + by_kind["path"] + by_kind["seam"]],
+    _unique([(r.number, n, r.name) for k in ("step", "path", "seam", "surface") for r, n in by_kind[k]],
             "steps or paths with one number")
     _unique([((r.number, r.index), n, r.name) for r, n in by_kind["via"]], "vias with one step and place")
     for kind in ("orient", "frame", "risk", "part", "robot_base"):
@@ -363,18 +363,18 @@ def build_cell(sf: StepFile, cfg: CellConfig) -> Cell:
 
 
 def _seams(sf: StepFile, by_kind, held: dict, obstacles: list[Body], cfg: CellConfig) -> list[CellPath]:
-    """The ``seam_*`` components as paths of torch poses (:func:`.seams.seam_path`), on the faces of the
-    cell's obstacles, parts and pedestal."""
+    """The ``seam_*`` and ``surface_*`` components as paths of tool poses (:func:`.seams.seam_path`), on
+    the faces of the cell's obstacles, parts and pedestal."""
     owners = {b.instance_path for b in obstacles}
     owners |= {d.path for k in ("part", "robot_base") for _, n in by_kind[k] for d in n.walk()}
     contacts = {c.path: c for c in sf.seams}
     out = []
-    for role, node in by_kind["seam"]:
+    for role, node in by_kind["seam"] + by_kind["surface"]:
         assert role.number is not None  # seam_<n>, as for paths
         _check_ops(role, node, cfg)
         segs, closed = chain([e for n in node.walk() for e in n.edges], f"{node.path}: {role.name}")
         out.append(seam_path(role.name, role.number, role.ops, node.path, segs, closed, contacts.get(node.path),
-                             owners, cfg, held[id(node)]))
+                             owners, cfg, held[id(node)], role.kind))
     return out
 
 

@@ -51,7 +51,7 @@ def _path(D: np.ndarray, p: CellPath) -> CellPath:
     orients = tuple(Orient(o.name, o.instance_path, ro(D @ o.T_U_F), ro(D @ o.T_U_T), o.s, o.distance)
                     for o in p.orients)
     return CellPath(p.name, p.number, p.ops, p.instance_path, tuple(_segment(D, g) for g in p.segments),
-                    p.closed, orients, p.frame, p.kind, p.faces)
+                    p.closed, orients, p.frame, p.kind, p.faces, p.standoff)
 
 
 def _move_held(cell: Cell, name: str, D: np.ndarray) -> Cell:

@@ -93,7 +93,8 @@ class CellPath:
     The direction is the first edge's in the file; the planner runs it from the
     end nearest the previous target (:meth:`reversed`). A ``seam_<number><ops>`` is one of kind
     "seam" (:mod:`.seams`): its curve is the TCP's path, its stations the torch poses found from the
-    faces along it, and it runs the way it is drawn.
+    faces along it, and it runs the way it is drawn; a ``surface_<number><ops>`` one of kind
+    "surface": its curve lies on a face, the tool along the face's normal, the TCP ``standoff`` off it.
     """
 
     name: str
@@ -104,8 +105,14 @@ class CellPath:
     closed: bool
     orients: tuple[Orient, ...]  # sorted by s
     frame: str = ""  # the frame_* (fixture) that holds it; "" when none does
-    kind: str = "path"  # "path" (the flange's curve) or "seam" (the TCP's, with torch stations)
+    kind: str = "path"  # "path" (the flange's curve); "seam" or "surface" (the process's, with tool stations)
     faces: tuple[str, ...] = ()  # a seam's: the instance paths of the components whose faces meet along it
+    standoff: float = 0.0  # a surface's: the TCP this far (m) from the curve, back along the tool axis
+
+    @property
+    def process(self) -> bool:
+        """A seam or a surface: the curve is where the process works (the TCP's path, at the stand-off)."""
+        return self.kind in ("seam", "surface")
 
     @property
     def length(self) -> float:
@@ -125,7 +132,7 @@ class CellPath:
                         for o in reversed(self.orients))
         return CellPath(self.name, self.number, self.ops, self.instance_path,
                         tuple(s.reversed() for s in reversed(self.segments)), self.closed, orients, self.frame,
-                        self.kind, self.faces)
+                        self.kind, self.faces, self.standoff)
 
 
 @dataclass(frozen=True, eq=False)

@@ -146,6 +146,7 @@ class ProcessConfig:
     travel_angle_deg: float = 0.0  # in the travel plane: > 0 push (tip leads), < 0 drag (tip trails)
     tip_mm: float = 0.0  # the process tip: the tool within this of the TCP may touch its seam's faces
     sample_mm: float = 5.0  # the faces are found at points of the seam at most this far apart
+    standoff_mm: float = 0.0  # a surface_*: the TCP this far from its curve, back along the tool axis
 
 
 @dataclass(frozen=True)
@@ -423,7 +424,8 @@ def config_from_dict(d: dict, where: str = "cell.toml", robot: str | None = None
     process = ProcessConfig(pr.num("work_angle_deg", 0.0, lo=-MAX_PROCESS_ANGLE_DEG, hi=MAX_PROCESS_ANGLE_DEG),
                             pr.num("travel_angle_deg", 0.0, lo=-MAX_PROCESS_ANGLE_DEG, hi=MAX_PROCESS_ANGLE_DEG),
                             _length(pr, "tip_mm", 0.0),
-                            _length(pr, "sample_mm", 5.0, lo=MIN_STEP_MM, why_lo=WHY_STEP_MM))
+                            _length(pr, "sample_mm", 5.0, lo=MIN_STEP_MM, why_lo=WHY_STEP_MM),
+                            _length(pr, "standoff_mm", 0.0))
     for t in (pt, rk, me, pr):
         t.done()
     cfg = CellConfig(

@@ -16,14 +16,14 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 
-ROLES = ("step", "path", "seam", "via", "orient", "frame", "robot_base", "risk", "part")
+ROLES = ("step", "path", "seam", "surface", "via", "orient", "frame", "robot_base", "risk", "part")
 
 _DECORATION = re.compile(r"^(.*?)(?:\s+v\d+)?(?:\s*[:-]\d+)?\s*$", re.S)
 _INVENTED = re.compile(r"^=>\[[\d:]*\]$")
 _GENERIC = {"solid", "compound", "shell", "compsolid", "wire", "edge", "vertex", "face", "nauo", ""}
 _TRANSLATOR = re.compile(r"^open cascade step translator", re.I)
 # [0-9], not \d: \d is any Unicode digit ("step_\u0661" would be step 1); used with fullmatch
-_NUMBERED = re.compile(r"((step|path|seam)_([0-9]+)([A-Za-z]*))(?:_[0-9]+)?", re.I)
+_NUMBERED = re.compile(r"((step|path|seam|surface)_([0-9]+)([A-Za-z]*))(?:_[0-9]+)?", re.I)
 #: ``via_<n>_<k>``: the k-th via before step (or path) n; a trailing ``_<j>`` is an instance counter
 _VIA = re.compile(r"(via_([0-9]+)_([0-9]+))(?:_[0-9]+)?", re.I)
 #: The characters a suffixed name may hold after its prefix (``frame_left-2.b``).
@@ -77,7 +77,7 @@ def role_of(name: str, where: str) -> Role:
     if m:
         base = m.group(1)
         return Role("via", base, int(m.group(2)), "", base.lower(), int(m.group(3)))
-    for prefix in ("step_", "path_", "seam_"):
+    for prefix in ("step_", "path_", "seam_", "surface_"):
         if low.startswith(prefix):
             raise InputError(
                 f"{where}: {name!r} is not a valid {prefix[:-1]} name: expected {prefix}<number>[<operation "
@@ -104,7 +104,7 @@ def role_of(name: str, where: str) -> Role:
 
 #: FreeCAD labels a copy with the original's label followed by three digits (``step_3`` -> ``step_3001``,
 #: ``step_2A`` -> ``step_2A001``); in a file FreeCAD wrote, such a name is the copy (docs/cad-step.md §2).
-_FREECAD_OPS_COPY = re.compile(r"((?:step|path|seam)_[0-9]+[A-Za-z]+)([0-9]{3})", re.I)
+_FREECAD_OPS_COPY = re.compile(r"((?:step|path|seam|surface)_[0-9]+[A-Za-z]+)([0-9]{3})", re.I)
 
 
 def freecad_copy_of(name: str, where: str) -> None:
@@ -124,7 +124,7 @@ def copy_original(name: str) -> str:
     return name[:-3] if len(name) > 3 and name[-3:].isdigit() else ""
 
 
-_NEAR_NUMBERED = re.compile(r"(step|path|seam)[\s.\-]*([0-9]+)([A-Za-z]*)", re.I)
+_NEAR_NUMBERED = re.compile(r"(step|path|seam|surface)[\s.\-]*([0-9]+)([A-Za-z]*)", re.I)
 _NEAR_SUFFIXED = re.compile(r"(orient|frame|risk)[\s.\-]+([A-Za-z0-9].*)", re.I)
 _NEAR_BASE = re.compile(r"robot[\s.\-]*base", re.I)
 

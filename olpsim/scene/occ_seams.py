@@ -2,7 +2,7 @@
 
 A seam is drawn as separate edges on the joint line, so it shares no topology with the solids: its
 faces are found by geometry (docs/cad-step.md §7). At points of every seam edge at most ``step``
-apart (none at an edge's ends, where a third face may meet), each face of another component's solids
+apart (and :data:`END_INSET` inside its ends, not at them, where a third face may meet), each face of another component's solids
 that the point lies on (within :data:`ON_FACE`) is a candidate; it is a face *of the joint* when the
 point lies on its open side: a point of the face beside the seam, ``PROBE`` away across the face,
 lifted ``PROBE`` along the face's outward normal, lies outside every solid. That keeps the two faces
@@ -24,6 +24,8 @@ from .tree import SeamContacts, SeamSample
 ON_FACE = 1e-4
 #: How far across the face and above it the open side is probed (m).
 PROBE = 0.5e-3
+#: An edge's first and last samples lie this far inside its ends (m): off a face that ends there.
+END_INSET = 2 * ON_FACE
 
 
 def _xyz(p) -> np.ndarray:
@@ -103,8 +105,8 @@ def _samples(edge, step: float):
     u0, u1 = ad.FirstParameter(), ad.LastParameter()
     length = float(o.GCPnts_AbscissaPoint.Length_s(ad, u0, u1))
     k = max(1, int(np.ceil(length / step - 1e-9)))
-    for i in range(k):
-        s = (i + 0.5) / k * length
+    inset = min(END_INSET, length / 4)
+    for s in [inset] + [(i + 0.5) / k * length for i in range(k)] + [length - inset]:
         u = o.GCPnts_AbscissaPoint(ad, s, u0).Parameter()
         P, V = o.gp_Pnt(), o.gp_Vec()
         ad.D1(u, P, V)

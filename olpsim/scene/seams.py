@@ -8,6 +8,10 @@ direction and ``travel_angle_deg`` about the new y axis (positive: the tip leads
 a drag). A seam's curve is the TCP's path (not the flange's, as a path_*'s is) and it runs the way
 its first edge is drawn. Stations are kept where the orientation changes; the plan interpolates
 between them by arc length (SLERP) and refines fast turns by the seed's risk rule.
+
+A ``surface_*`` is a curve lying on one face (a sketch projected on it: glue, sealant, deburring):
+the tool's axis along the face's inward normal (``-n``), its x axis along the travel direction, the
+TCP ``[process] standoff_mm`` back along the axis from the curve.
 """
 
 from __future__ import annotations
@@ -56,7 +60,19 @@ def torch_rotation(n1, n2, travel, work_deg: float, travel_deg: float, where: st
     return R0 @ sp.rot_x(np.radians(work_deg)) @ sp.rot_y(np.radians(travel_deg))
 
 
-def _faces_at(name: str, where: str, smp, owners: set[str]) -> tuple[np.ndarray, np.ndarray, tuple[str, str]]:
+def _face_under(name: str, where: str, smp, owners: set[str]) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    keep = [k for k, o in enumerate(smp.owners) if o in owners]
+    if len(keep) == 1:
+        return smp.normals[keep[0]], smp.normals[keep[0]], (smp.owners[keep[0]],)
+    got = ", ".join(smp.owners[k] for k in keep)
+    if not keep:
+        raise InputError(f"{where}: {name} lies on no face of the cell's solids at {_mm(smp.point)}; a surface "
+                         "curve is drawn on a face (a sketch projected on it)")
+    raise InputError(f"{where}: {name} lies on {len(keep)} faces at {_mm(smp.point)} ({got}): where two faces "
+                     "meet, the curve is a seam_* (the tool on their bisector), not a surface_*")
+
+
+def _faces_at(name: str, where: str, smp, owners: set[str]) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     keep = [k for k, o in enumerate(smp.owners) if o in owners]
     if len(keep) == 2:
         return smp.normals[keep[0]], smp.normals[keep[1]], (smp.owners[keep[0]], smp.owners[keep[1]])
@@ -69,20 +85,23 @@ def _faces_at(name: str, where: str, smp, owners: set[str]) -> tuple[np.ndarray,
 
 
 def seam_path(name: str, number: int, ops: str, where: str, segs: tuple[Segment, ...], closed: bool,
-              contacts: SeamContacts | None, owners: set[str], cfg, frame: str) -> CellPath:
-    """The seam as a :class:`CellPath` of kind "seam", its torch poses as stations (``orients``)."""
+              contacts: SeamContacts | None, owners: set[str], cfg, frame: str, kind: str = "seam") -> CellPath:
+    """The seam (or surface, ``kind``) as a :class:`CellPath`, its tool poses as stations (``orients``)."""
     samples = contacts.samples if contacts is not None else ()
     if not samples:
-        raise InputError(f"{where}: no two faces of the cell's solids meet along {name} (it holds no edge "
-                         "the faces could be found on)")
+        raise InputError(f"{where}: no faces of the cell's solids {'meet along' if kind == 'seam' else 'lie under'} "
+                         f"{name} (it holds no edge the faces could be found on)")
     pr, T_T_F = cfg.process, sp.inv(np.asarray(cfg.tool.T_F_T))
+    surface = kind == "surface"
+    work, travel = (0.0, 0.0) if surface else (pr.work_angle_deg, pr.travel_angle_deg)
+    standoff = pr.standoff_mm / 1000.0 if surface else 0.0
     found, touched = [], []
     for smp in samples:
-        n1, n2, by = _faces_at(name, where, smp, owners)
+        n1, n2, by = (_face_under if surface else _faces_at)(name, where, smp, owners)
         touched += [o for o in by if o not in touched]
         dist, s, along = _along(segs, np.asarray(smp.point))
         t = np.asarray(smp.tangent) * (1.0 if np.asarray(smp.tangent) @ along >= 0 else -1.0)
-        R = torch_rotation(n1, n2, t, pr.work_angle_deg, pr.travel_angle_deg, f"{where}: {name}")
+        R = torch_rotation(n1, n2, t, work, travel, f"{where}: {name}")
         found.append((s, dist, R, np.asarray(smp.point)))
     found.sort(key=lambda f: f[0])
     L = float(sum(g.length for g in segs))
@@ -94,8 +113,11 @@ def seam_path(name: str, number: int, ops: str, where: str, segs: tuple[Segment,
             keep.append(f)
     stations = []
     for i, (s, dist, R, p) in enumerate(keep):
-        s = 0.0 if i == 0 else L if i == len(keep) - 1 else s  # held to the ends anyway: no cut there
-        T_U_T = ro(sp.pose(R, p))
+        if len(keep) > 1 and i in (0, len(keep) - 1):  # a run held to the end anyway: no cut there
+            other = keep[1] if i == 0 else keep[-2]
+            if sp.angle_between(R, other[2]) <= SAME_TURN:
+                s = 0.0 if i == 0 else L
+        T_U_T = ro(sp.pose(R, p - standoff * R[:, 2]))
         stations.append(Orient(f"{name}@{s * 1000:.1f}mm", where, ro(T_U_T @ T_T_F), T_U_T, float(s), float(dist)))
-    return CellPath(name, number, ops, where, segs, closed, tuple(stations), frame, kind="seam",
-                    faces=tuple(touched))
+    return CellPath(name, number, ops, where, segs, closed, tuple(stations), frame, kind=kind,
+                    faces=tuple(touched), standoff=standoff)

@@ -88,7 +88,7 @@ class _Builder:
         return leaf
 
     def seams(self, roots, step: float):
-        """The faces along every ``seam_*`` component (:func:`.occ_seams.seam_contacts`): its edges
+        """The faces along every ``seam_*`` (and under every ``surface_*``) component (:func:`.occ_seams.seam_contacts`): its edges
         against the solids of every leaf outside it."""
         seams, inside = [], set()
         for r in roots:
@@ -97,7 +97,7 @@ class _Builder:
                     kind = role_of(display_name(n.raw_name, n.product), n.path).kind
                 except InputError:
                     continue  # the cell's builder reports the name
-                if kind == "seam" and id(n) not in inside:
+                if kind in ("seam", "surface") and id(n) not in inside:
                     leaves = [d for d in n.walk() if not d.children]
                     inside |= {id(d) for d in n.walk()}
                     seams.append((n.path, [e for d in leaves if d.edges for e in free_edges(self.shapes[id(d)])]))

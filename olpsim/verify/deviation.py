@@ -39,8 +39,14 @@ class PathDeviation:
     t1: float = 0.0
     points: int = 0
     stops: int = 0
-    kind: str = "path"  # "seam": measured at the TCP, with the torch axis
+    kind: str = "path"  # "seam" ("surface"): measured at the TCP (its work point), with the tool axis
     axis_error: float = 0.0  # a seam's largest angle (rad) of the torch axis from the faces' axis
+
+
+def _ahead(d: float) -> np.ndarray:
+    T = np.eye(4)
+    T[2, 3] = d
+    return T
 
 
 def _axis_error(path, T_U_T: np.ndarray, s: np.ndarray) -> float:
@@ -112,7 +118,7 @@ def path_deviations(cell, traj, T_U_F: np.ndarray, labels: dict[int, str] | None
     move = np.asarray(traj.move)
     T_F_T = np.asarray(cell.config.tool.T_F_T)
     for p in cell.paths:
-        seam = p.kind == "seam"
+        seam = p.process
         ks = [k for k, m in enumerate(traj.moves) if m.source == p.name and m.kind in ("MoveL", "MoveC")
               and (not seam or labels is None or labels.get(m.number, "path").startswith(("path", "risk")))]
         if seam and labels is not None:
@@ -120,7 +126,8 @@ def path_deviations(cell, traj, T_U_F: np.ndarray, labels: dict[int, str] | None
         idx = np.flatnonzero(np.isin(move, ks))
         if not len(idx):
             continue
-        T = np.asarray(T_U_F)[idx] @ T_F_T if seam else np.asarray(T_U_F)[idx]
+        # a seam's TCP is on the curve, a surface's work point: the stand-off ahead of the TCP on its axis
+        T = np.asarray(T_U_F)[idx] @ T_F_T @ _ahead(p.standoff) if seam else np.asarray(T_U_F)[idx]
         arc: list = []
         d = _distances(T[:, :3, 3], _curve_points(p), arc)
         i = int(np.argmax(d))

@@ -35,7 +35,7 @@ def seam_allowances(cell, geo, solved, traj) -> tuple[list[Allowance], list[str]
     allow, notes = [], []
     tip_mm = cell.config.process.tip_mm
     for p in cell.paths:
-        if p.kind != "seam":
+        if not p.process:
             continue
         mv = [m for m in traj.moves if m.source == p.name and labels.get(m.number) != "approach"
               and m.kind in ("MoveL", "MoveC")]

@@ -74,8 +74,8 @@ class Report:
             "paths": [{"name": p.name, "max_deviation_mm": round(p.deviation * 1000.0, 4),
                        "tolerance_mm": round(p.tolerance * 1000.0, 4), "t0_s": round(p.t0, 4),
                        "t1_s": round(p.t1, 4), "points": p.points, "stops": p.stops,
-                       **({"kind": "seam", "max_axis_error_deg": round(float(np.degrees(p.axis_error)), 4)}
-                          if p.kind == "seam" else {})} for p in self.paths],
+                       **({"kind": p.kind, "max_axis_error_deg": round(float(np.degrees(p.axis_error)), 4)}
+                          if p.kind != "path" else {})} for p in self.paths],
             "notes": list(self.notes),
             "replay": None if self.replay is None else {k: v for k, v in self.replay.items() if k not in MEASURED},
         }
@@ -93,10 +93,12 @@ class Report:
         for p in self.paths:
             run = (f"{p.points} points in one motion" if not p.stops else
                    f"{p.points} points, stopping at {p.stops} inside it")
-            if p.kind == "seam":
-                lines.append(f"  {p.name}: {run}, {p.t1 - p.t0:.2f} s, the TCP within {p.deviation * 1000.0:.3f} mm "
-                             f"of the CAD edge (tolerance {p.tolerance * 1000.0:.3f} mm), the torch axis within "
-                             f"{np.degrees(p.axis_error):.3f} deg of the faces' axis")
+            if p.kind != "path":
+                at = "the TCP" if p.kind == "seam" else "the work point (at the stand-off)"
+                axis = "the faces' axis" if p.kind == "seam" else "the face's normal"
+                lines.append(f"  {p.name}: {run}, {p.t1 - p.t0:.2f} s, {at} within {p.deviation * 1000.0:.3f} mm "
+                             f"of the CAD curve (tolerance {p.tolerance * 1000.0:.3f} mm), the tool axis within "
+                             f"{np.degrees(p.axis_error):.3f} deg of {axis}")
                 continue
             lines.append(f"  {p.name}: {run}, {p.t1 - p.t0:.2f} s, within {p.deviation * 1000.0:.3f} mm of the "
                          f"CAD curve (tolerance {p.tolerance * 1000.0:.3f} mm)")

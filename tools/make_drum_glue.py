@@ -1,0 +1,88 @@
+"""Build examples/drum_glue/cell.step with FreeCAD: a bead of glue around a drum, on its curved face.
+
+    freecadcmd tools/make_drum_glue.py      # Debian: apt-get install freecad-python3
+
+The cell (mm; an ABB IRB 120 at the origin): a drum (a cylinder of radius 60 lying along Y) on two
+blocks on a table, and ``surface_1``, an ``App::Part`` holding a ``Part::Circle`` arc of the drum's
+radius in the plane Y = 0 around its axis: a curve lying on the drum's face, 80 deg over its top.
+``step_2`` is the dispenser as a tool model (a body, a nozzle, a needle to the TCP, and the vertex
+where it meets the flange), held above the drum after the bead. The file is committed; this script
+is how it was made (FreeCAD's own STEP exporter).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import FreeCAD as App  # noqa: N813
+import Part  # noqa: F401  (registers the Part workbench's object types)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from _freecadkit import box, export, obj  # noqa: E402
+
+OUT = os.path.join(HERE, "..", "examples", "drum_glue", "cell.step")
+AXIS = (300.0, 0.0, 200.0)  # a point of the drum's axis (along Y)
+R = 60.0
+DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
+
+
+def drum(doc):
+    c = obj(doc, "Part::Cylinder", "drum")
+    c.Radius, c.Height = R, 160
+    c.Placement = App.Placement(App.Vector(AXIS[0], -80, AXIS[2]), App.Rotation(App.Vector(1, 0, 0), -90))
+    return c
+
+
+def bead(doc):
+    """An arc of the drum's radius in the plane Y = 0, from 50 to 130 deg about the axis (over the top)."""
+    part = obj(doc, "App::Part", "surface_1")
+    arc = obj(doc, "Part::Circle", "surface_1_arc")
+    arc.Radius, arc.Angle1, arc.Angle2 = R, 50, 130
+    arc.Placement = App.Placement(App.Vector(*AXIS), App.Rotation(App.Vector(1, 0, 0), 90))
+    part.addObject(arc)
+    return part
+
+
+def dispenser(doc, label: str, at):
+    """The dispenser along its local +Z (flange -> tip): body to 95 mm, nozzle to 105 mm, needle to 120 mm
+    (the TCP, cell.toml [tool] xyz_mm); its work point (the flange) at its origin."""
+    part = obj(doc, "App::Part", label)
+    body = obj(doc, "Part::Cylinder", f"{label}_body")
+    body.Radius, body.Height = 12, 95
+    nozzle = obj(doc, "Part::Cone", f"{label}_nozzle")
+    nozzle.Radius1, nozzle.Radius2, nozzle.Height = 12, 4, 10
+    nozzle.Placement = App.Placement(App.Vector(0, 0, 95), App.Rotation())
+    needle = obj(doc, "Part::Cylinder", f"{label}_needle")
+    needle.Radius, needle.Height = 0.8, 15
+    needle.Placement = App.Placement(App.Vector(0, 0, 105), App.Rotation())
+    point = obj(doc, "Part::Vertex", f"{label}_point")
+    for o in (body, nozzle, needle, point):
+        part.addObject(o)
+    part.Placement = App.Placement(App.Vector(*at), DOWN)
+    return part
+
+
+def cell(doc) -> list:
+    return [
+        box(doc, "table", (300, 300, 100), (230, -150, 0)),
+        box(doc, "block_front", (80, 20, 45), (AXIS[0] - 40, -70, 100)),
+        box(doc, "block_back", (80, 20, 45), (AXIS[0] - 40, 50, 100)),
+        drum(doc),
+        bead(doc),
+        dispenser(doc, "step_2", (AXIS[0], 0, AXIS[2] + R + 200)),
+    ]
+
+
+def main() -> int:
+    os.makedirs(os.path.dirname(OUT), exist_ok=True)
+    export("drum_glue", cell, OUT)
+    return 0
+
+
+if __name__ == "__main__" or True:  # freecadcmd runs the script with __name__ set to the file's
+    rc = main()
+    if __name__ == "__main__":
+        sys.exit(rc)

@@ -224,3 +224,49 @@ def test_the_example_verifies_and_emits(robot, files):
     assert sorted(out) == files
     text = "".join(out.values())
     assert "seam_1" in text and "seam_3" in text  # the moves name their CAD source
+
+
+# surface_<n>: a curve on one face, the tool along its normal at the stand-off
+DRUM = ROOT / "examples" / "drum_glue"
+DRUM_AXIS, DRUM_R = np.array([0.380, 0.0, 0.200]), 0.060
+
+
+def test_surface_tool_along_the_normal_at_the_standoff(tmp_path):
+    from olpsim.pipeline import plan
+
+    cell = load_cell(DRUM)
+    surf = next(p for p in cell.paths if p.name == "surface_1")
+    assert surf.kind == "surface" and surf.standoff == pytest.approx(0.010)
+    moves = [m for m in ir.flatten(plan(cell).instructions)
+             if isinstance(m, ir.MOTIONS) and m.source == "surface_1" and m.label in ("path entry", "path")]
+    assert len(moves) > 3
+    for m in moves:
+        for T in [m.target.T_B_T] + ([m.via.T_B_T] if isinstance(m, ir.MoveC) else []):
+            z = T[:3, 2]
+            work = T[:3, 3] + 0.010 * z  # the stand-off ahead of the TCP, along the tool axis
+            radial = work - DRUM_AXIS
+            radial[0] = 0.0  # the drum's axis runs along X
+            assert abs(np.linalg.norm(radial) - DRUM_R) < 1e-5  # on the drum's face within 0.01 mm
+            assert work[0] == pytest.approx(DRUM_AXIS[0], abs=1e-5)  # on the drawn arc's plane
+            assert _deg(z, -radial) < 0.1  # the tool axis along the face's inward normal
+
+
+def test_surface_verifies_with_the_work_point_on_the_curve():
+    report = check(load_cell(DRUM), replay=False)
+    assert report.ok, report.text()
+    p = next(p for p in report.paths if p.name == "surface_1")
+    assert p.kind == "surface" and p.deviation < 1e-4 and np.degrees(p.axis_error) < 0.1
+    assert "the tool axis within" in report.text()
+
+
+@pytest.mark.parametrize("seam,why", [
+    (((320, -4, 158), (440, -4, 158)), "lies on 2 faces"),  # the joint line: a seam_*, not a surface
+    (((320, -30, 170), (440, -30, 170)), "lies on no face"),  # in the air
+])
+def test_a_surface_not_on_one_face_is_refused(tmp_path, seam, why):
+    d = _plates(tmp_path, seam)
+    text = (d / "cell.step").read_bytes().replace(b"'seam_1'", b"'surface_1'")
+    (d / "cell.step").write_bytes(text)
+    with pytest.raises(InputError) as e:
+        load_cell(d / "cell.step")
+    assert "surface_1" in str(e.value) and why in str(e.value)

@@ -2,9 +2,9 @@
 
     freecadcmd tools/make_drum_glue.py      # Debian: apt-get install freecad-python3
 
-The cell (mm; an ABB IRB 120 at the origin): a drum (a cylinder of radius 60 lying along Y) on two
+The cell (mm; an ABB IRB 120 at the origin): a drum (a cylinder of radius 60 lying along X) on two
 blocks on a table, and ``surface_1``, an ``App::Part`` holding a ``Part::Circle`` arc of the drum's
-radius in the plane Y = 0 around its axis: a curve lying on the drum's face, 80 deg over its top.
+radius in the plane X = 380 around its axis: a curve lying on the drum's face, 60 deg over its top.
 ``step_2`` is the dispenser as a tool model (a body, a nozzle, a needle to the TCP, and the vertex
 where it meets the flange), held above the drum after the bead. The file is committed; this script
 is how it was made (FreeCAD's own STEP exporter).
@@ -24,7 +24,7 @@ sys.path.insert(0, HERE)
 from _freecadkit import box, export, obj  # noqa: E402
 
 OUT = os.path.join(HERE, "..", "examples", "drum_glue", "cell.step")
-AXIS = (300.0, 0.0, 200.0)  # a point of the drum's axis (along Y)
+AXIS = (380.0, 0.0, 200.0)  # the middle of the drum's axis (along X)
 R = 60.0
 DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
 
@@ -32,16 +32,17 @@ DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
 def drum(doc):
     c = obj(doc, "Part::Cylinder", "drum")
     c.Radius, c.Height = R, 160
-    c.Placement = App.Placement(App.Vector(AXIS[0], -80, AXIS[2]), App.Rotation(App.Vector(1, 0, 0), -90))
+    c.Placement = App.Placement(App.Vector(AXIS[0] - 80, 0, AXIS[2]), App.Rotation(App.Vector(0, 1, 0), 90))
     return c
 
 
 def bead(doc):
-    """An arc of the drum's radius in the plane Y = 0, from 50 to 130 deg about the axis (over the top)."""
+    """An arc of the drum's radius in the plane X = 380, from +Y to -Y over the top (150 to 210 deg in the
+    circle's own plane, turned onto the drum's axis)."""
     part = obj(doc, "App::Part", "surface_1")
     arc = obj(doc, "Part::Circle", "surface_1_arc")
-    arc.Radius, arc.Angle1, arc.Angle2 = R, 50, 130
-    arc.Placement = App.Placement(App.Vector(*AXIS), App.Rotation(App.Vector(1, 0, 0), 90))
+    arc.Radius, arc.Angle1, arc.Angle2 = R, 150, 210
+    arc.Placement = App.Placement(App.Vector(*AXIS), App.Rotation(App.Vector(0, 1, 0), 90))
     part.addObject(arc)
     return part
 
@@ -68,8 +69,8 @@ def dispenser(doc, label: str, at):
 def cell(doc) -> list:
     return [
         box(doc, "table", (300, 300, 100), (230, -150, 0)),
-        box(doc, "block_front", (80, 20, 45), (AXIS[0] - 40, -70, 100)),
-        box(doc, "block_back", (80, 20, 45), (AXIS[0] - 40, 50, 100)),
+        box(doc, "block_left", (20, 80, 45), (AXIS[0] - 70, -40, 100)),
+        box(doc, "block_right", (20, 80, 45), (AXIS[0] + 50, -40, 100)),
         drum(doc),
         bead(doc),
         dispenser(doc, "step_2", (AXIS[0], 0, AXIS[2] + R + 200)),

@@ -147,6 +147,7 @@ class ProcessConfig:
     tip_mm: float = 0.0  # the process tip: the tool within this of the TCP may touch its seam's faces
     sample_mm: float = 5.0  # the faces are found at points of the seam at most this far apart
     standoff_mm: float = 0.0  # a surface_*: the TCP this far from its curve, back along the tool axis
+    spin_deg: float = 0.0  # the tool turned about its own axis last (0: its x axis along the travel)
 
 
 @dataclass(frozen=True)
@@ -425,7 +426,8 @@ def config_from_dict(d: dict, where: str = "cell.toml", robot: str | None = None
                             pr.num("travel_angle_deg", 0.0, lo=-MAX_PROCESS_ANGLE_DEG, hi=MAX_PROCESS_ANGLE_DEG),
                             _length(pr, "tip_mm", 0.0),
                             _length(pr, "sample_mm", 5.0, lo=MIN_STEP_MM, why_lo=WHY_STEP_MM),
-                            _length(pr, "standoff_mm", 0.0))
+                            _length(pr, "standoff_mm", 0.0),
+                            pr.num("spin_deg", 0.0, lo=-180.0, hi=180.0))
     for t in (pt, rk, me, pr):
         t.done()
     cfg = CellConfig(

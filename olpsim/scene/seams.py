@@ -11,7 +11,9 @@ between them by arc length (SLERP) and refines fast turns by the seed's risk rul
 
 A ``surface_*`` is a curve lying on one face (a sketch projected on it: glue, sealant, deburring):
 the tool's axis along the face's inward normal (``-n``), its x axis along the travel direction, the
-TCP ``[process] standoff_mm`` back along the axis from the curve.
+TCP ``[process] standoff_mm`` back along the axis from the curve. Both are turned last by ``[process]
+spin_deg`` about the tool's axis (the rotation the process leaves free: a wrist away from its
+singularity).
 """
 
 from __future__ import annotations
@@ -46,7 +48,18 @@ def _along(segs: tuple[Segment, ...], p: np.ndarray) -> tuple[float, float, np.n
     return best
 
 
-def torch_rotation(n1, n2, travel, work_deg: float, travel_deg: float, where: str) -> np.ndarray:
+def _to_end(a, b, s_end: float, p_end) -> tuple:
+    """A station at arc length ``s_end`` (the chain's end beyond ``a``), its orientation carried on from
+    ``b`` through ``a`` by arc length (SLERP past ``a``)."""
+    if abs(a[0] - b[0]) < 1e-12:
+        return (s_end, 0.0, a[2], np.asarray(p_end))
+    t = (s_end - b[0]) / (a[0] - b[0])
+    q = sp.slerp(sp.matrix_to_quat(b[2]), sp.matrix_to_quat(a[2]), t)
+    return (s_end, 0.0, sp.quat_to_matrix(q), np.asarray(p_end))
+
+
+def torch_rotation(n1, n2, travel, work_deg: float, travel_deg: float, where: str, spin_deg: float = 0.0
+                   ) -> np.ndarray:
     """``R_U_T`` of the torch on the bisector of outward normals ``n1``, ``n2``, travelling along ``travel``."""
     b = np.asarray(n1, float) + np.asarray(n2, float)
     if np.linalg.norm(b) < 1e-6:
@@ -57,7 +70,7 @@ def torch_rotation(n1, n2, travel, work_deg: float, travel_deg: float, where: st
         raise InputError(f"{where}: it runs along the bisector of its faces, not along the joint")
     x /= np.linalg.norm(x)
     R0 = np.column_stack([x, np.cross(z, x), z])
-    return R0 @ sp.rot_x(np.radians(work_deg)) @ sp.rot_y(np.radians(travel_deg))
+    return R0 @ sp.rot_x(np.radians(work_deg)) @ sp.rot_y(np.radians(travel_deg)) @ sp.rot_z(np.radians(spin_deg))
 
 
 def _face_under(name: str, where: str, smp, owners: set[str]) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
@@ -101,10 +114,13 @@ def seam_path(name: str, number: int, ops: str, where: str, segs: tuple[Segment,
         touched += [o for o in by if o not in touched]
         dist, s, along = _along(segs, np.asarray(smp.point))
         t = np.asarray(smp.tangent) * (1.0 if np.asarray(smp.tangent) @ along >= 0 else -1.0)
-        R = torch_rotation(n1, n2, t, work, travel, f"{where}: {name}")
+        R = torch_rotation(n1, n2, t, work, travel, f"{where}: {name}", pr.spin_deg)
         found.append((s, dist, R, np.asarray(smp.point)))
     found.sort(key=lambda f: f[0])
     L = float(sum(g.length for g in segs))
+    if len(found) > 1:  # the ends: the orientation carried on from the two samples beside each (SLERP)
+        found = [_to_end(found[0], found[1], 0.0, segs[0].start), *found,
+                 _to_end(found[-1], found[-2], L, segs[-1].end)]
     keep = []
     for i, f in enumerate(found):  # a station where the orientation changes, and at both ends
         prev = found[i - 1][2] if i else None
@@ -112,12 +128,8 @@ def seam_path(name: str, number: int, ops: str, where: str, segs: tuple[Segment,
         if prev is None or nxt is None or any(sp.angle_between(f[2], o) > SAME_TURN for o in (prev, nxt)):
             keep.append(f)
     stations = []
-    for i, (s, dist, R, p) in enumerate(keep):
-        if len(keep) > 1 and i in (0, len(keep) - 1):  # a run held to the end anyway: no cut there
-            other = keep[1] if i == 0 else keep[-2]
-            if sp.angle_between(R, other[2]) <= SAME_TURN:
-                s = 0.0 if i == 0 else L
-        T_U_T = ro(sp.pose(R, p - standoff * R[:, 2]))
+    for s, dist, R, p in keep:
+        T_U_T = ro(sp.pose(R, np.asarray(p) - standoff * R[:, 2]))
         stations.append(Orient(f"{name}@{s * 1000:.1f}mm", where, ro(T_U_T @ T_T_F), T_U_T, float(s), float(dist)))
     return CellPath(name, number, ops, where, segs, closed, tuple(stations), frame, kind=kind,
                     faces=tuple(touched), standoff=standoff)

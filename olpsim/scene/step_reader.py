@@ -88,8 +88,8 @@ class _Builder:
         return leaf
 
     def seams(self, roots, step: float):
-        """The faces along every ``seam_*`` (and under every ``surface_*``) component (:func:`.occ_seams.seam_contacts`): its edges
-        against the solids of every leaf outside it."""
+        """The faces along every ``seam_*`` (and under every ``surface_*``) component
+        (:func:`.occ_seams.seam_contacts`): its edges against the solids of every leaf outside it."""
         seams, inside = [], set()
         for r in roots:
             for n in r.walk():

@@ -5,8 +5,8 @@ faces are found by geometry (docs/cad-step.md §7). At points of every seam edge
 apart (and :data:`END_INSET` inside its ends, not at them, where a third face may meet), each face
 of another component's solids that the point lies on (within :data:`ON_FACE`) is a candidate; it is
 a face *of the joint* when the point lies on its open side: a point of the face beside the seam,
-``PROBE`` away across the face, lifted ``PROBE`` along the face's outward normal, lies outside every solid. That keeps the two faces
-the torch sees (a web's side and the base plate's top) and drops a face that lies against another
+``PROBE`` away across the face, lifted ``PROBE`` along the face's outward normal, lies outside every
+solid. That keeps the two faces the torch sees (a web's side and the base plate's top) and drops a face that lies against another
 solid (the web's bottom face on the base plate). The result is plain data (:class:`~.tree.SeamSample`).
 """
 

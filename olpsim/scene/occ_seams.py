@@ -1,12 +1,12 @@
 """The faces of the cell's solids that meet along a ``seam_*`` (read in the reader's child, with OCP).
 
-A seam is drawn as separate edges on the joint line, so it shares no topology with the solids: its
-faces are found by geometry (docs/cad-step.md §7). At points of every seam edge at most ``step``
-apart (and :data:`END_INSET` inside its ends, not at them, where a third face may meet), each face
-of another component's solids that the point lies on (within :data:`ON_FACE`) is a candidate; it is
-a face *of the joint* when the point lies on its open side: a point of the face beside the seam,
-``PROBE`` away across the face, lifted ``PROBE`` along the face's outward normal, lies outside every
-solid. That keeps the two faces the torch sees (a web's side and the base plate's top) and drops a face that lies against another
+A seam is drawn as separate edges on the joint line, so it shares no topology with the solids: its faces
+are found by geometry (docs/cad-step.md §7). At points of every seam edge at most ``step`` apart (and
+:data:`END_INSET` inside its ends, not at them, where a third face may meet), each face of another
+component's solids that the point lies on (within :data:`ON_FACE`) is a candidate; it is a face *of the
+joint* when the point lies on its open side: a point of the face beside the seam, ``PROBE`` away across
+the face, lifted ``PROBE`` along the face's outward normal, lies outside every solid. That keeps the two
+faces the torch sees (a web's side and the base plate's top) and drops a face that lies against another
 solid (the web's bottom face on the base plate). The result is plain data (:class:`~.tree.SeamSample`).
 """
 

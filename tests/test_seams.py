@@ -270,3 +270,25 @@ def test_a_surface_not_on_one_face_is_refused(tmp_path, seam, why):
     with pytest.raises(InputError) as e:
         load_cell(d / "cell.step")
     assert "surface_1" in str(e.value) and why in str(e.value)
+
+
+def test_seam_names_follow_the_numbered_rules():
+    from olpsim.scene.naming import near_miss, role_of
+
+    r = role_of("seam_2A", "x")
+    assert (r.kind, r.number, r.ops) == ("seam", 2, "A")
+    assert role_of("Surface_3:1".split(":")[0], "x").kind == "surface"
+    with pytest.raises(InputError, match="not a valid seam name"):
+        role_of("seam_left", "cell/seam_left")
+    assert near_miss("seam 1") == "seam_1"
+
+
+def test_inspect_json_names_the_seams_faces():
+    import json
+
+    r = subprocess.run([sys.executable, "-m", "olpsim", "inspect", str(EXAMPLE), "--json"], capture_output=True,
+                       text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    assert r.returncode == 0, r.stderr
+    paths = {p["name"]: p for p in json.loads(r.stdout)["paths"]}
+    assert paths["seam_1"]["kind"] == "seam"
+    assert sorted(Path(f).name for f in paths["seam_1"]["faces"]) == ["base_plate", "web_plate"]

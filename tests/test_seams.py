@@ -292,3 +292,69 @@ def test_inspect_json_names_the_seams_faces():
     paths = {p["name"]: p for p in json.loads(r.stdout)["paths"]}
     assert paths["seam_1"]["kind"] == "seam"
     assert sorted(Path(f).name for f in paths["seam_1"]["faces"]) == ["base_plate", "web_plate"]
+
+
+# import-cl: a 5-axis CL as a verified path of the cell
+BEAD = DRUM / "bead.apt"
+
+
+def test_cl_reads_apt_and_gcode_alike(tmp_path):
+    from olpsim.scene.cl import read_cl
+
+    apt = read_cl(BEAD)
+    assert len(apt.points) == 13 and apt.lines[0] == 6
+    g = ["G21 G90", "N10 G1 X380 Y35 Z260.6218 I0 J0.5 K0.866025 F3000 (first)",
+         "G1 Y0 Z270 A0 B0 C0 ; straight up", "M30"]
+    (tmp_path / "a.nc").write_text("\n".join(g) + "\n")
+    gc = read_cl(tmp_path / "a.nc")
+    assert gc.points[1] == pytest.approx([0.380, 0.0, 0.270])
+    assert gc.axes[0] == pytest.approx(np.array([0, 0.5, 0.866025]) / np.linalg.norm([0, 0.5, 0.866025]))
+    assert gc.axes[1] == pytest.approx([0, 0, 1])
+    (tmp_path / "b.nc").write_text("G1 X0 Y0 Z100 A90\nG1 X10\n")
+    assert read_cl(tmp_path / "b.nc").axes[0] == pytest.approx([0, -1, 0], abs=1e-12)  # Rx(90) (0, 0, 1)
+
+
+@pytest.mark.parametrize("text,line,what", [
+    ("GOTO / 1, 2, 3\nCIRCLE / 1, 2, 3, 4\n", 2, "CIRCLE"),
+    ("GOTO / 1, 2\n", 1, "3 or 6 numbers"),
+    ("UNITS / INCHES\nGOTO / 1, 2, 3\n", 1, "UNITS / MM"),
+    ("G1 X1 Y2 Z3\nG2 X3 Y4 I1 J0\n", 2, "G2"),
+    ("G1 X1 Y2 Z3\nG1 X2 Q5\n", 2, "Q5"),
+    ("G20\nG1 X1 Y2 Z3\n", 1, "G20"),
+    ("G1 X1 Y2 Z3 I0 J0 K0\n", 1, "no direction"),
+])
+def test_cl_refuses_what_it_does_not_read_naming_the_line(tmp_path, text, line, what):
+    f = tmp_path / ("x.apt" if "GOTO" in text or "UNITS" in text else "x.nc")
+    f.write_text(text)
+    r = subprocess.run([sys.executable, "-m", "olpsim", "import-cl", str(f), "--cell", str(DRUM)],
+                       capture_output=True, text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    assert r.returncode == 2, r.stderr
+    assert f"{f}:{line}" in r.stderr and what in r.stderr and r.stdout == ""
+
+
+def test_cl_verifies_as_a_path_and_emits(tmp_path):
+    from olpsim.cli import main
+
+    out = tmp_path / "out"
+    assert main(["import-cl", str(BEAD), "--cell", str(DRUM), "--no-replay", "--json", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["DRUMGLUE.mod"]
+    from olpsim.pipeline import check, plan
+    from olpsim.scene.cl import cl_path, read_cl
+
+    cell = load_cell(DRUM)
+    path = cl_path(read_cl(BEAD), np.eye(4), "", 9, str(BEAD), cell.config.tool.T_F_T)
+    from dataclasses import replace
+
+    cell = replace(cell, paths=(*cell.paths, path))
+    moves = [m for m in ir.flatten(plan(cell).instructions)
+             if isinstance(m, ir.MOTIONS) and m.source == "cl_9" and m.label in ("path entry", "path")]
+    cl = read_cl(BEAD)
+    assert len(moves) == 13
+    for m, p, a in zip(moves, cl.points, cl.axes, strict=True):
+        assert np.linalg.norm(m.target.T_B_T[:3, 3] - p) < 1e-9
+        assert _deg(m.target.T_B_T[:3, 2], -a) < 1e-6
+    xs = [m.target.T_B_T[:3, 0] for m in moves]
+    assert all(abs(x[0]) > 0.999 for x in xs)  # the axis turns about X: x stays along X (continuity)
+    report = check(cell, replay=False)
+    dev = next(p for p in report.paths if p.name == "cl_9")
+    assert report.ok and dev.kind == "cl" and np.degrees(dev.axis_error) < 0.1

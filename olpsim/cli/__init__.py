@@ -17,7 +17,8 @@ from ..errors import OlpsimError
 from ..interrupt import Terminated, received
 
 #: Command modules, in the order ``olpsim --help`` lists them.
-COMMANDS = ["robots", "fk", "inspect", "plan", "ik", "verify", "emit", "preview", "regress", "calibrate", "repair"]
+COMMANDS = ["robots", "fk", "inspect", "plan", "ik", "verify", "emit", "preview", "regress", "calibrate", "repair",
+            "import_cl"]
 
 EXIT_INTERNAL = 3
 

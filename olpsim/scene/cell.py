@@ -105,14 +105,14 @@ class CellPath:
     closed: bool
     orients: tuple[Orient, ...]  # sorted by s
     frame: str = ""  # the frame_* (fixture) that holds it; "" when none does
-    kind: str = "path"  # "path" (the flange's curve); "seam" or "surface" (the process's, with tool stations)
+    kind: str = "path"  # "path" (the flange's curve); "seam", "surface", "cl" (the TCP's, with tool stations)
     faces: tuple[str, ...] = ()  # a seam's: the instance paths of the components whose faces meet along it
     standoff: float = 0.0  # a surface's: the TCP this far (m) from the curve, back along the tool axis
 
     @property
     def process(self) -> bool:
         """A seam or a surface: the curve is where the process works (the TCP's path, at the stand-off)."""
-        return self.kind in ("seam", "surface")
+        return self.kind in ("seam", "surface", "cl")
 
     @property
     def length(self) -> float:

@@ -42,12 +42,14 @@ def seam_allowances(cell, geo, solved, traj) -> tuple[list[Allowance], list[str]
         if not mv:
             continue
         if not tips:
-            if tip_mm > 0:
+            if tip_mm > 0 and p.faces:
                 notes.append(f"{p.name}: no piece of the tool lies within [process] tip_mm = {tip_mm:g} mm of the "
                              "TCP, so nothing may touch its faces")
             continue
         t0, t1 = min(m.t0 for m in mv), max(m.t1 for m in mv)
         bodies = _bodies(cell, p.faces)
+        if not bodies:  # a CL path: no faces of its own
+            continue
         allow += [Allowance(g.TOOL_TIP, b, t0, t1) for b in bodies]
         names = " and ".join(b.split("/", 1)[1] for b in bodies)
         notes.append(f"{p.name}: the tool's tip ({len(tips)} of {len(geo.tool)} tool piece(s), within "

@@ -94,8 +94,8 @@ class Report:
             run = (f"{p.points} points in one motion" if not p.stops else
                    f"{p.points} points, stopping at {p.stops} inside it")
             if p.kind != "path":
-                at = "the TCP" if p.kind == "seam" else "the work point (at the stand-off)"
-                axis = "the faces' axis" if p.kind == "seam" else "the face's normal"
+                at = "the work point (at the stand-off)" if p.kind == "surface" else "the TCP"
+                axis = {"seam": "the faces' axis", "surface": "the face's normal"}.get(p.kind, "the CL's tool axes")
                 lines.append(f"  {p.name}: {run}, {p.t1 - p.t0:.2f} s, {at} within {p.deviation * 1000.0:.3f} mm "
                              f"of the CAD curve (tolerance {p.tolerance * 1000.0:.3f} mm), the tool axis within "
                              f"{np.degrees(p.axis_error):.3f} deg of {axis}")

@@ -332,12 +332,14 @@ def test_cl_refuses_what_it_does_not_read_naming_the_line(tmp_path, text, line, 
     assert f"{f}:{line}" in r.stderr and what in r.stderr and r.stdout == ""
 
 
-def test_cl_verifies_as_a_path_and_emits(tmp_path):
+def test_cl_verifies_as_a_path_and_emits(tmp_path, capsys):
     from olpsim.cli import main
 
     out = tmp_path / "out"
     assert main(["import-cl", str(BEAD), "--cell", str(DRUM), "--no-replay", "--json", "--out", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["DRUMGLUE.mod"]
+    err = capsys.readouterr().err
+    assert "cl_3: 13 tool positions" in err and "about the tool axis turned" in err and "joint margin" in err
     from olpsim.pipeline import check, plan
     from olpsim.scene.cl import cl_path, read_cl
 

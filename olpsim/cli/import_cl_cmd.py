@@ -45,14 +45,22 @@ def run(args) -> int:
     number = args.number if args.number is not None else 1 + max([x.number for x in cell.sequence], default=0)
     if number < 1 or any(x.number == number for x in cell.sequence):
         raise InputError(f"--number {number}: the cell already runs {number} (or it is below 1)")
-    path = cl_path(cl, frame.T_U_B if frame else np.eye(4), frame.name if frame else "", number, str(args.file),
-                   cell.config.tool.T_F_T)
-    cell = replace(cell, paths=tuple(sorted((*cell.paths, path), key=lambda p: p.number)))
+    T_U_B = frame.T_U_B if frame else np.eye(4)
+
+    def with_path(turn: float):
+        path = cl_path(cl, T_U_B, frame.name if frame else "", number, str(args.file), cell.config.tool.T_F_T,
+                       np.radians(turn))
+        return path, replace(cell, paths=tuple(sorted((*cell.paths, path), key=lambda p: p.number)))
+
+    turn, margin = _choose_turn(with_path, f"cl_{number}")
+    path, cell = with_path(turn)
     report = pipeline.check(cell, replay=False if args.no_replay else None)
-    spin = _spin(path, frame.T_U_B if frame else np.eye(4))
+    spin = _spin(path, T_U_B)
+    why = f"the largest joint margin, {margin:.1f} deg" if margin >= 0 else "none reaches every point"
     print(f"olpsim: {path.name}: {len(cl.points)} tool positions from {args.file}, in "
-          f"{frame.name if frame else 'the cell origin'}; the rotation about the tool axis, by continuity from "
-          f"the frame's X: {spin[0]:.1f} to {spin[1]:.1f} deg", file=sys.stderr)
+          f"{frame.name if frame else 'the cell origin'}; about the tool axis turned {turn:g} deg (of "
+          f"{len(TURNS)} tried: {why}), {spin[0]:.1f} to {spin[1]:.1f} deg from the frame's X along the path",
+          file=sys.stderr)
     if args.json:
         print_json(report.to_json())
     else:
@@ -65,6 +73,43 @@ def run(args) -> int:
         for p in write_programs(args.out, pipeline.emit(report, cell)):
             print(f"wrote {p}")
     return 0
+
+
+#: The turns of the whole path about the tool axis that ``import-cl`` tries (deg), in this order.
+TURNS = tuple(range(0, 360, 30))
+
+
+def _choose_turn(with_path, name: str) -> tuple[float, float]:
+    """The turn (deg) of :data:`TURNS` whose path every point of which the arm reaches (inverse
+    kinematics without findings on the path's motions), with the largest smallest joint margin (deg)
+    over them; ties to the first. ``(0, -1)`` when none reaches every point (verify then says where)."""
+    import numpy as np
+
+    from .. import pipeline
+    from ..robot import robot_for
+    from ..robot.pin_model import Kinematics
+
+    best = (0.0, -1.0)
+    spec = None
+    kin = None
+    for turn in TURNS:
+        _, cell = with_path(float(turn))
+        if spec is None:
+            spec = robot_for(cell.config)
+            kin = Kinematics(spec)
+        solved = pipeline.solve(pipeline.plan(cell, spec, kin=kin), spec, kin=kin)
+        if any(f.source == name for f in solved.findings):
+            continue
+        qs = [q for m in solved.motions if m.instruction.source == name
+              for q in ([m.joints] if m.joints is not None else []) + list(m.path_joints if m.path_joints is not None
+                                                                          else [])]
+        if not qs:
+            continue
+        Q = np.asarray(qs)
+        margin = float(np.degrees(np.min(np.minimum(Q - spec.lower, spec.upper - Q))))
+        if margin > best[1] + 1e-9:
+            best = (float(turn), margin)
+    return best
 
 
 def _spin(path, T_U_B) -> tuple[float, float]:

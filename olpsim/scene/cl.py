@@ -16,7 +16,8 @@ Anything else is bad input naming the line (exit 2). The tool's z (flange -> tip
 the free rotation about it is chosen for continuity: the first point's x axis is the frame's X
 projected onto the plane across the tool (its Y when X lies along the tool), every later one the
 previous x carried over onto the new plane (parallel transport), so the tool never spins more than its
-axis turns. Joint margins and reach decide nothing here (verify reports them).
+axis turns. What is left, one turn of the whole path about the tool's axis, ``import-cl`` chooses
+by reach and joint margins (docs/cl.md §2).
 """
 
 from __future__ import annotations
@@ -152,9 +153,11 @@ def _transport(x_prev: np.ndarray, z: np.ndarray) -> np.ndarray:
     return x / np.linalg.norm(x)
 
 
-def cl_path(cl: ClData, T_U_B: np.ndarray, frame: str, number: int, name: str, T_F_T: np.ndarray) -> CellPath:
+def cl_path(cl: ClData, T_U_B: np.ndarray, frame: str, number: int, name: str, T_F_T: np.ndarray,
+            spin: float = 0.0) -> CellPath:
     """The CL as path ``number`` (kind "cl"): line segments through the tool positions (the TCP's path),
-    a station per position (the tool's z along ``-axis``, x by continuity)."""
+    a station per position (the tool's z along ``-axis``, x by continuity, every station turned by
+    ``spin`` (rad) about its z: the one choice left)."""
     T_U_B = np.asarray(T_U_B, float)
     pts = T_U_B[:3, :3] @ np.asarray(cl.points).T
     pts = pts.T + T_U_B[:3, 3]
@@ -170,7 +173,7 @@ def cl_path(cl: ClData, T_U_B: np.ndarray, frame: str, number: int, name: str, T
             segs.append(Segment("line", pts[k - 1], p, d, np.array([pts[k - 1], p])))
             s += d
         x = _transport(x, z) if abs(x @ z) < 1 - 1e-9 else _transport(np.cross(z, x + 1e-3), z)
-        R = np.column_stack([x, np.cross(z, x), z])
+        R = np.column_stack([x, np.cross(z, x), z]) @ sp.rot_z(spin)
         T_U_T = ro(sp.pose(R, p))
         stations.append(Orient(f"{name}:{cl.lines[k]}", name, ro(T_U_T @ T_T_F), T_U_T, s, 0.0))
     return CellPath(f"cl_{number}", number, "", name, tuple(segs), False, tuple(stations), frame, kind="cl")

@@ -31,3 +31,28 @@ def export(name: str, build, path: str) -> None:
     Import.export(objs, path)
     App.closeDocument(doc.Name)
     print(f"{path}: {os.path.getsize(path)} bytes")
+
+
+#: A tool model pointing down: its local +Z (flange -> tip) along the world's -Z.
+DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
+
+
+def nozzle_tool(doc, label: str, at, tip: str, tip_radius: float, nozzle_end: float):
+    """A process tool along its local +Z (flange -> tip): a body to 95 mm, a nozzle narrowing to radius
+    ``nozzle_end`` at 105 mm, then ``tip`` (the wire, the needle) of ``tip_radius`` to 120 mm, the TCP
+    (cell.toml [tool] xyz_mm); its work point (the flange) a vertex at its origin; placed at ``at``,
+    pointing down."""
+    part = obj(doc, "App::Part", label)
+    body = obj(doc, "Part::Cylinder", f"{label}_body")
+    body.Radius, body.Height = 12, 95
+    nozzle = obj(doc, "Part::Cone", f"{label}_nozzle")
+    nozzle.Radius1, nozzle.Radius2, nozzle.Height = 12, nozzle_end, 10
+    nozzle.Placement = App.Placement(App.Vector(0, 0, 95), App.Rotation())
+    end = obj(doc, "Part::Cylinder", f"{label}_{tip}")
+    end.Radius, end.Height = tip_radius, 15
+    end.Placement = App.Placement(App.Vector(0, 0, 105), App.Rotation())
+    point = obj(doc, "Part::Vertex", f"{label}_point")
+    for o in (body, nozzle, end, point):
+        part.addObject(o)
+    part.Placement = App.Placement(App.Vector(*at), DOWN)
+    return part

@@ -21,12 +21,11 @@ import Part  # noqa: F401  (registers the Part workbench's object types)
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from _freecadkit import box, export, obj  # noqa: E402
+from _freecadkit import box, export, nozzle_tool, obj  # noqa: E402
 
 OUT = os.path.join(HERE, "..", "examples", "drum_glue", "cell.step")
 AXIS = (380.0, 0.0, 200.0)  # the middle of the drum's axis (along X)
 R = 60.0
-DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
 
 
 def drum(doc):
@@ -47,25 +46,6 @@ def bead(doc):
     return part
 
 
-def dispenser(doc, label: str, at):
-    """The dispenser along its local +Z (flange -> tip): body to 95 mm, nozzle to 105 mm, needle to 120 mm
-    (the TCP, cell.toml [tool] xyz_mm); its work point (the flange) at its origin."""
-    part = obj(doc, "App::Part", label)
-    body = obj(doc, "Part::Cylinder", f"{label}_body")
-    body.Radius, body.Height = 12, 95
-    nozzle = obj(doc, "Part::Cone", f"{label}_nozzle")
-    nozzle.Radius1, nozzle.Radius2, nozzle.Height = 12, 4, 10
-    nozzle.Placement = App.Placement(App.Vector(0, 0, 95), App.Rotation())
-    needle = obj(doc, "Part::Cylinder", f"{label}_needle")
-    needle.Radius, needle.Height = 0.8, 15
-    needle.Placement = App.Placement(App.Vector(0, 0, 105), App.Rotation())
-    point = obj(doc, "Part::Vertex", f"{label}_point")
-    for o in (body, nozzle, needle, point):
-        part.addObject(o)
-    part.Placement = App.Placement(App.Vector(*at), DOWN)
-    return part
-
-
 def cell(doc) -> list:
     return [
         box(doc, "table", (300, 300, 100), (230, -150, 0)),
@@ -73,7 +53,7 @@ def cell(doc) -> list:
         box(doc, "block_right", (20, 80, 45), (AXIS[0] + 50, -40, 100)),
         drum(doc),
         bead(doc),
-        dispenser(doc, "step_2", (AXIS[0], 0, AXIS[2] + R + 200)),
+        nozzle_tool(doc, "step_2", (AXIS[0], 0, AXIS[2] + R + 200), "needle", 0.8, 4),
     ]
 
 

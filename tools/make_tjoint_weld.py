@@ -16,16 +16,14 @@ from __future__ import annotations
 import os
 import sys
 
-import FreeCAD as App  # noqa: N813
 import Part  # noqa: F401  (registers the Part workbench's object types)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from _freecadkit import box, export, obj  # noqa: E402
+from _freecadkit import box, export, nozzle_tool, obj  # noqa: E402
 
 OUT = os.path.join(HERE, "..", "examples", "tjoint_weld", "cell.step")
-DOWN = App.Rotation(App.Vector(0, 1, 0), 180)
 X0, X1 = 300.0, 460.0  # the plates' extent along X
 TOP = 158.0  # the base plate's top face (the table's top at 150, the plate 8 mm thick)
 WEB = 4.0  # half the web's thickness
@@ -40,32 +38,13 @@ def seam(doc, label: str, a, b):
     return part
 
 
-def torch(doc, label: str, at):
-    """The torch along its local +Z (flange -> tip): body to 95 mm, nozzle to 105 mm, wire to 120 mm
-    (the TCP, cell.toml [tool] xyz_mm); its work point (the flange) at its origin."""
-    part = obj(doc, "App::Part", label)
-    body = obj(doc, "Part::Cylinder", f"{label}_body")
-    body.Radius, body.Height = 12, 95
-    nozzle = obj(doc, "Part::Cone", f"{label}_nozzle")
-    nozzle.Radius1, nozzle.Radius2, nozzle.Height = 12, 6, 10
-    nozzle.Placement = App.Placement(App.Vector(0, 0, 95), App.Rotation())
-    wire = obj(doc, "Part::Cylinder", f"{label}_wire")
-    wire.Radius, wire.Height = 0.5, 15
-    wire.Placement = App.Placement(App.Vector(0, 0, 105), App.Rotation())
-    point = obj(doc, "Part::Vertex", f"{label}_point")
-    for o in (body, nozzle, wire, point):
-        part.addObject(o)
-    part.Placement = App.Placement(App.Vector(*at), DOWN)
-    return part
-
-
 def cell(doc) -> list:
     return [
         box(doc, "table", (300, 300, 150), (230, -150, 0)),
         box(doc, "base_plate", (X1 - X0, 120, 8), (X0, -60, TOP - 8)),
         box(doc, "web_plate", (X1 - X0, 2 * WEB, 60), (X0, -WEB, TOP)),
         seam(doc, "seam_1", (X0, -WEB, TOP), (X1, -WEB, TOP)),
-        torch(doc, "step_2", (380, 0, 420)),
+        nozzle_tool(doc, "step_2", (380, 0, 420), "wire", 0.5, 6),
         seam(doc, "seam_3", (X1, WEB, TOP), (X0, WEB, TOP)),
     ]
 

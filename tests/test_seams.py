@@ -318,7 +318,8 @@ def test_cl_reads_apt_and_gcode_alike(tmp_path):
     ("GOTO / 1, 2, 3\nCIRCLE / 1, 2, 3, 4\n", 2, "CIRCLE"),
     ("GOTO / 1, 2\n", 1, "3 or 6 numbers"),
     ("UNITS / INCHES\nGOTO / 1, 2, 3\n", 1, "UNITS / MM"),
-    ("G1 X1 Y2 Z3\nG2 X3 Y4 I1 J0\n", 2, "G2"),
+    ("G1 X1 Y2 Z3\nG2 X3 Y4 I1 J0\n", 2, "not on one circle"),
+    ("G18\nG1 X1 Y2 Z3\n", 1, "G18"),
     ("G1 X1 Y2 Z3\nG1 X2 Q5\n", 2, "Q5"),
     ("G20\nG1 X1 Y2 Z3\n", 1, "G20"),
     ("G1 X1 Y2 Z3 I0 J0 K0\n", 1, "no direction"),
@@ -360,3 +361,35 @@ def test_cl_verifies_as_a_path_and_emits(tmp_path, capsys):
     report = check(cell, replay=False)
     dev = next(p for p in report.paths if p.name == "cl_9")
     assert report.ok and dev.kind == "cl" and np.degrees(dev.axis_error) < 0.1
+
+
+CAM = ROOT / "examples" / "cam_profile"
+
+
+def test_cl_arcs_become_chords_on_their_circle(tmp_path):
+    from olpsim.scene.cl import read_cl
+
+    (tmp_path / "arc.nc").write_text("G17 G21 G90\nG0 Z26\nG1 X20 Y0 Z5\nG2 X0 Y-20 I-20 J0\nG3 X20 Y0 Z7 I0 J20\n")
+    cl = read_cl(tmp_path / "arc.nc")
+    assert cl.points[0] == pytest.approx([0.020, 0.0, 0.005])  # the first G0 Z26 starts from anywhere
+    r = np.linalg.norm(cl.points[:, :2], axis=1)
+    assert np.abs(r - 0.020).max() < 1e-9 and len(cl.points) > 20
+    cw = cl.points[1:cl.lines.index(5)]  # G2: clockwise, through the fourth quadrant
+    assert (cw[:, 0] >= -1e-12).all() and (cw[:, 1] <= 1e-12).all()
+    assert cl.points[-1] == pytest.approx([0.020, 0.0, 0.007])
+    mid = np.diff(cl.points, axis=0)  # chords within 0.01 mm of the circle
+    sag = 0.020 - np.linalg.norm((cl.points[1:, :2] + cl.points[:-1, :2]) / 2, axis=1)
+    assert sag.max() < 1.01e-5 and np.linalg.norm(mid, axis=1).max() < 0.002
+
+
+@pytest.mark.parametrize("robot,files", [("abb_irb120", ["CAMPROFILE.mod"]),
+                                         ("kuka_kr6_r900", ["CAMPROFILE.dat", "CAMPROFILE.src"])])
+def test_a_freecad_path_profile_verifies_and_emits(tmp_path, capsys, robot, files):
+    from olpsim.cli import main
+
+    out = tmp_path / "out"
+    rc = main(["import-cl", str(CAM / "profile.ngc"), "--cell", str(CAM), "--frame", "frame_block",
+               "--robot", robot, "--no-replay", "--out", str(out)])
+    assert rc == 0, capsys.readouterr()
+    assert sorted(p.name for p in out.iterdir()) == files
+    assert "cl_2: 109 tool positions" in capsys.readouterr().err

@@ -8,9 +8,12 @@ Two forms are read, in millimetres, in a frame of the cell:
   comments are accepted and carry no motion.
 - **G-code**: ``G0``/``G1`` (modal) with ``X Y Z`` and the tool axis as ``I J K`` (a vector, as a
   CAM's "vector output" writes it) or as ``A B C`` (degrees: the axis ``Rz(C) Ry(B) Rx(A) (0, 0, 1)``, a
-  head whose rotations turn the tool itself); ``G17 G21 G40 G49 G80 G90 G94``, ``F``, ``S``, ``T``, ``M``
-  words of spindle, coolant, tool change and program end, ``N`` numbers and ``( )``/``;`` comments carry
-  no motion. ``G20`` (inches), ``G91`` (incremental), arcs (``G2``/``G3``) and any other word are refused.
+  head whose rotations turn the tool itself); ``G2``/``G3`` arcs in the XY plane with ``I J`` centre
+  offsets (the tool axis held), as chords within :data:`ARC_CHORD`; ``G17 G21 G40 G49 G54 G80 G90
+  G94``, ``F``, ``S``, ``T``, ``M`` words of spindle, coolant, tool change and program end, ``N`` numbers
+  and ``( )``/``;`` comments carry no motion; moves before ``X``, ``Y`` and ``Z`` are all known start
+  from wherever the machine is and are left out, as is a pose repeated. ``G20`` (inches), ``G91``
+  (incremental), ``G18``/``G19`` and any other word are refused.
 
 Anything else is bad input naming the line (exit 2). The tool's z (flange -> tip) is ``-(i, j, k)``;
 the free rotation about it is chosen for continuity: the first point's x axis is the frame's X
@@ -36,7 +39,9 @@ from .geometry import Segment, ro
 
 _APT_IGNORED = {"PARTNO", "UNITS", "MULTAX", "FEDRAT", "RAPID", "CUTTER", "LOADTL", "SPINDL", "COOLNT", "FINI",
                 "END", "TLAXIS", "INTOL", "OUTTOL", "CLPRNT", "REMARK", "PPRINT", "SELCTL", "TLON", "NOPS"}
-_G_IGNORED = {17, 21, 40, 49, 80, 90, 94}
+_G_IGNORED = {17, 21, 40, 49, 54, 80, 90, 94}
+#: An arc (G2/G3) becomes chords within this of it (m).
+ARC_CHORD = 1e-5
 _M_IGNORED = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 30}
 _WORD = re.compile(r"([A-Z])\s*([-+]?(?:\d+\.?\d*|\.\d+))")
 
@@ -84,8 +89,34 @@ def _apt(lines, name: str) -> list[tuple[np.ndarray, np.ndarray, int]]:
     return out
 
 
+def _arc(start: np.ndarray, end: np.ndarray, ij: tuple[float, float], cw: bool, where: str) -> list[np.ndarray]:
+    """The points after ``start`` of an arc in the XY plane (G17) about ``start + (i, j)``, to ``end``
+    (a full circle when they coincide), Z linear along it, as chords within :data:`ARC_CHORD`."""
+    c = start[:2] + np.asarray(ij) / 1000.0
+    r0, r1 = float(np.linalg.norm(start[:2] - c)), float(np.linalg.norm(end[:2] - c))
+    if r0 < 1e-7 or abs(r0 - r1) > 1e-5:
+        raise InputError(f"{where}: the arc's start and end are not on one circle about its centre "
+                         f"({r0 * 1000:.4f} and {r1 * 1000:.4f} mm from it)")
+    a0 = math.atan2(start[1] - c[1], start[0] - c[0])
+    a1 = math.atan2(end[1] - c[1], end[0] - c[0])
+    sweep = (a1 - a0) % (2 * math.pi)
+    sweep = -((2 * math.pi - sweep) % (2 * math.pi)) if cw else sweep
+    if abs(sweep) < 1e-9:
+        sweep = -2 * math.pi if cw else 2 * math.pi
+    step = 2 * math.acos(max(-1.0, 1 - ARC_CHORD / r0))
+    n = max(1, int(math.ceil(abs(sweep) / step)))
+    out = []
+    for k in range(1, n + 1):
+        t = k / n
+        a = a0 + sweep * t
+        out.append(np.array([c[0] + r0 * math.cos(a), c[1] + r0 * math.sin(a), start[2] + t * (end[2] - start[2])]))
+    out[-1] = np.asarray(end, float)
+    return out
+
+
 def _gcode(lines, name: str) -> list[tuple[np.ndarray, np.ndarray, int]]:
-    out, axis, moving = [], np.array([0.0, 0.0, 1.0]), False
+    out: list[tuple[np.ndarray, np.ndarray, int]] = []
+    axis, moving, mode = np.array([0.0, 0.0, 1.0]), False, 1
     pos: list[float | None] = [None, None, None]
     for k, raw in enumerate(lines, 1):
         s = re.sub(r"\([^)]*\)", " ", raw.split(";", 1)[0]).strip().upper()
@@ -99,8 +130,8 @@ def _gcode(lines, name: str) -> list[tuple[np.ndarray, np.ndarray, int]]:
         vec, abc, moved = {}, {}, False
         for w, v in words:
             if w == "G":
-                if v in (0, 1):
-                    moving = True
+                if v in (0, 1, 2, 3):
+                    moving, mode = True, int(v)
                 elif int(v) != v or int(v) not in _G_IGNORED:
                     raise InputError(f"{where}: G{v:g} is not read (G0/G1 moves in millimetres, absolute: "
                                      "docs/cl.md)")
@@ -115,6 +146,15 @@ def _gcode(lines, name: str) -> list[tuple[np.ndarray, np.ndarray, int]]:
                 raise InputError(f"{where}: M{v:g} is not read (docs/cl.md)")
             elif w not in "NFSTM":
                 raise InputError(f"{where}: the word {w}{v:g} is not read (docs/cl.md)")
+        if mode in (2, 3) and (moved or vec):
+            if "K" in vec or abc:
+                raise InputError(f"{where}: an arc is read in the XY plane (G17) with I J, the tool axis held")
+            if not out or any(p is None for p in pos):
+                raise InputError(f"{where}: an arc before any position")
+            start = out[-1][0]
+            end = np.array([p if p is not None else 0.0 for p in pos], float) / 1000.0
+            out += [(p, axis, k) for p in _arc(start, end, (vec.get("I", 0.0), vec.get("J", 0.0)), mode == 2, where)]
+            continue
         if vec and abc:
             raise InputError(f"{where}: the tool axis given twice (I J K and A B C)")
         if vec:
@@ -126,7 +166,7 @@ def _gcode(lines, name: str) -> list[tuple[np.ndarray, np.ndarray, int]]:
             if not moving:
                 raise InputError(f"{where}: a position before any G0/G1")
             if any(p is None for p in pos):
-                raise InputError(f"{where}: the first move must give X, Y and Z")
+                continue  # from where the machine happens to be: no position of the cell's yet
             out.append((np.array(pos, float) / 1000.0, axis, k))
     return out
 
@@ -142,7 +182,11 @@ def read_cl(path) -> ClData:
         raise InputError(f"{path}: not a readable CL file ({type(e).__name__})") from None
     lines = text.splitlines()
     apt = any(ln.strip().upper().startswith("GOTO") for ln in lines)
-    found = (_apt if apt else _gcode)(lines, str(path))
+    found: list[tuple[np.ndarray, np.ndarray, int]] = []
+    for p, a, k in (_apt if apt else _gcode)(lines, str(path)):
+        if found and np.linalg.norm(p - found[-1][0]) < 1e-9 and np.linalg.norm(a - found[-1][1]) < 1e-12:
+            continue  # the same pose again: no motion
+        found.append((p, a, k))
     if len(found) < 2:
         raise InputError(f"{path}: holds {len(found)} tool position(s); a path needs at least 2")
     return ClData(ro([p for p, _, _ in found]), ro([a for _, a, _ in found]), tuple(k for _, _, k in found))

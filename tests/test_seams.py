@@ -3,6 +3,7 @@ the TCP on the CAD edge, the tip allowed to touch its seam's faces, and the refu
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -284,8 +285,6 @@ def test_seam_names_follow_the_numbered_rules():
 
 
 def test_inspect_json_names_the_seams_faces():
-    import json
-
     r = subprocess.run([sys.executable, "-m", "olpsim", "inspect", str(EXAMPLE), "--json"], capture_output=True,
                        text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert r.returncode == 0, r.stderr
@@ -339,8 +338,9 @@ def test_cl_verifies_as_a_path_and_emits(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["import-cl", str(BEAD), "--cell", str(DRUM), "--no-replay", "--json", "--out", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["DRUMGLUE.mod"]
-    err = capsys.readouterr().err
-    assert "cl_3: 13 tool positions" in err and "about the tool axis turned" in err and "joint margin" in err
+    notes = json.loads(capsys.readouterr().out)["notes"]
+    assert any("cl_3: 13 tool positions" in n and "about the tool axis turned" in n and "joint margin" in n
+               for n in notes)
     from olpsim.pipeline import check, plan
     from olpsim.scene.cl import cl_path, read_cl
 
@@ -392,4 +392,4 @@ def test_a_freecad_path_profile_verifies_and_emits(tmp_path, capsys, robot, file
                "--robot", robot, "--no-replay", "--out", str(out)])
     assert rc == 0, capsys.readouterr()
     assert sorted(p.name for p in out.iterdir()) == files
-    assert "cl_2: 109 tool positions" in capsys.readouterr().err
+    assert "note: cl_2: 109 tool positions" in capsys.readouterr().out

@@ -54,13 +54,13 @@ def run(args) -> int:
 
     turn, margin = _choose_turn(with_path, f"cl_{number}")
     path, cell = with_path(turn)
-    report = pipeline.check(cell, replay=False if args.no_replay else None)
     spin = _spin(path, T_U_B)
     why = f"the largest joint margin, {margin:.1f} deg" if margin >= 0 else "none reaches every point"
-    print(f"olpsim: {path.name}: {len(cl.points)} tool positions from {args.file}, in "
-          f"{frame.name if frame else 'the cell origin'}; about the tool axis turned {turn:g} deg (of "
-          f"{len(TURNS)} tried: {why}), {spin[0]:.1f} to {spin[1]:.1f} deg from the frame's X along the path",
-          file=sys.stderr)
+    note = (f"{path.name}: {len(cl.points)} tool positions from {args.file}, in "
+            f"{frame.name if frame else 'the cell origin'}; about the tool axis turned {turn:g} deg (of "
+            f"{len(TURNS)} tried: {why}), {spin[0]:.1f} to {spin[1]:.1f} deg from the frame's X along the path")
+    cell = replace(cell, notes=(*cell.notes, note))  # the report's notes say how the rotation was chosen
+    report = pipeline.check(cell, replay=False if args.no_replay else None)
     if args.json:
         print_json(report.to_json())
     else:
@@ -71,7 +71,7 @@ def run(args) -> int:
         from ..codegen.write import write_programs
 
         for p in write_programs(args.out, pipeline.emit(report, cell)):
-            print(f"wrote {p}")
+            print(f"wrote {p}", file=sys.stderr if args.json else sys.stdout)  # --json: stdout is the report
     return 0
 
 

@@ -49,6 +49,12 @@ def _plates(tmp: Path, seam, web: bool = True, base_at=(300, -60, 150), web_at=(
     return d
 
 
+def _olpsim(*args: str) -> subprocess.CompletedProcess:
+    """The command line in a process of its own (its exit status and its two streams)."""
+    return subprocess.run([sys.executable, "-m", "olpsim", *args], capture_output=True, text=True, cwd=ROOT,
+                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+
+
 def _axis(n1, n2) -> np.ndarray:
     b = np.asarray(n1, float) + np.asarray(n2, float)
     return -b / np.linalg.norm(b)
@@ -176,8 +182,7 @@ def test_a_seam_without_two_faces_is_refused(tmp_path, seam, web, why):
     with pytest.raises(InputError) as e:
         load_cell(d / "cell.step")
     assert "seam_1" in str(e.value) and why in str(e.value)
-    r = subprocess.run([sys.executable, "-m", "olpsim", "plan", str(d)], capture_output=True, text=True,
-                       cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    r = _olpsim("plan", str(d))
     assert r.returncode == 2, r.stderr
     assert "seam_1" in r.stderr and r.stdout == ""
 
@@ -285,8 +290,7 @@ def test_seam_names_follow_the_numbered_rules():
 
 
 def test_inspect_json_names_the_seams_faces():
-    r = subprocess.run([sys.executable, "-m", "olpsim", "inspect", str(EXAMPLE), "--json"], capture_output=True,
-                       text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    r = _olpsim("inspect", str(EXAMPLE), "--json")
     assert r.returncode == 0, r.stderr
     paths = {p["name"]: p for p in json.loads(r.stdout)["paths"]}
     assert paths["seam_1"]["kind"] == "seam"
@@ -326,8 +330,7 @@ def test_cl_reads_apt_and_gcode_alike(tmp_path):
 def test_cl_refuses_what_it_does_not_read_naming_the_line(tmp_path, text, line, what):
     f = tmp_path / ("x.apt" if "GOTO" in text or "UNITS" in text else "x.nc")
     f.write_text(text)
-    r = subprocess.run([sys.executable, "-m", "olpsim", "import-cl", str(f), "--cell", str(DRUM)],
-                       capture_output=True, text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    r = _olpsim("import-cl", str(f), "--cell", str(DRUM))
     assert r.returncode == 2, r.stderr
     assert f"{f}:{line}" in r.stderr and what in r.stderr and r.stdout == ""
 

@@ -117,6 +117,9 @@ NOTE_CODES = {
     "native_spline": "a path asked to run as the controller's spline runs as blended points",
     "zone_changed": "corners whose zone the controller could not state were clipped or rounded",
     "calibrated": "a frame or the robot is where cell.toml's measured pose puts it",
+    # process paths: seams, surfaces, CAM tool paths
+    "process": "what the process tip may touch by design",
+    "cl_rotation": "how the rotation about the tool axis of a CAM path was chosen",
     # verify
     "grasp": "a grasp or release that does not do what its operation says",
     "replay": "the MuJoCo replay did not run",

@@ -18,7 +18,7 @@ from ..interrupt import Terminated, received
 
 #: Command modules, in the order ``olpsim --help`` lists them.
 COMMANDS = ["robots", "fk", "inspect", "plan", "ik", "verify", "emit", "preview", "regress", "calibrate", "repair",
-            "serve", "freecad", "place"]
+            "serve", "freecad", "place", "import_cl"]
 
 EXIT_INTERNAL = 3
 

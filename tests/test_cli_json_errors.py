@@ -25,6 +25,7 @@ BAD = {
     "repair": ["repair", "nope.step", "--out", "out_never", "--json"],
     "freecad install": ["freecad", "install", "--mod-dir", "/proc/version/x", "--json"],
     "place": ["place", "nope.step", "--region", "x=0..1,y=0..1", "--out", "out_never", "--json"],
+    "import-cl": ["import-cl", "nope.apt", "--cell", "nope.step", "--json"],
 }
 
 

@@ -218,9 +218,13 @@ def test_where_the_faces_change_the_orientation_is_interpolated(tmp_path):
     assert sum(turns) > 80.0
 
 
-@pytest.mark.parametrize("robot,files", [("abb_irb120", ["TJOINT.mod"]),
-                                         ("kuka_kr6_r900", ["TJOINT.dat", "TJOINT.src"])])
-def test_the_example_verifies_and_emits(robot, files):
+#: per language the cells are emitted in: an arm of it and the files it writes (the languages are tested)
+ARMS = {"rapid": ("abb_irb120", ["{}.mod"]), "krl": ("kuka_kr6_r900", ["{}.dat", "{}.src"])}
+
+
+@pytest.mark.parametrize("language", sorted(ARMS))
+def test_the_example_verifies_and_emits(language):
+    robot, files = ARMS[language][0], [f.format("TJOINT") for f in ARMS[language][1]]
     from olpsim import pipeline
 
     cell = pipeline.read(EXAMPLE, robot)
@@ -385,9 +389,9 @@ def test_cl_arcs_become_chords_on_their_circle(tmp_path):
     assert sag.max() < 1.01e-5 and np.linalg.norm(mid, axis=1).max() < 0.002
 
 
-@pytest.mark.parametrize("robot,files", [("abb_irb120", ["CAMPROFILE.mod"]),
-                                         ("kuka_kr6_r900", ["CAMPROFILE.dat", "CAMPROFILE.src"])])
-def test_a_freecad_path_profile_verifies_and_emits(tmp_path, capsys, robot, files):
+@pytest.mark.parametrize("language", sorted(ARMS))
+def test_a_freecad_path_profile_verifies_and_emits(tmp_path, capsys, language):
+    robot, files = ARMS[language][0], [f.format("CAMPROFILE") for f in ARMS[language][1]]
     from olpsim.cli import main
 
     out = tmp_path / "out"

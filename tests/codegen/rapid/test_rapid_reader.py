@@ -1,6 +1,6 @@
-"""The program readers of ``olpsim verify --program`` (olpsim/program/rapid.py, inform.py): the
-generous subset docs/verify_program.md lists is read, executed, every step with its line; anything
-else is refused naming file:line and the construct."""
+"""The RAPID reader (olpsim/codegen/rapid/reader.py), as ``olpsim verify --program`` uses it: the
+subset docs/verify_program.md lists is read, executed, every step with its line; anything else is
+refused naming file:line and the construct."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from olpsim.codegen.model import Dwell, Move, SetOut, WaitIn
 from olpsim.codegen.rapid.reader import read_rapid
 from olpsim.program import ProgramReadError
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 
 HAND_WRITTEN = """%%%
   VERSION:1
@@ -186,93 +186,3 @@ def test_module_level_refusals_name_their_lines():
     with pytest.raises(ProgramReadError, match=r"^A\.mod:6: .*recursion"):
         read_rapid("MODULE A\n  PROC main()\n    again;\n  ENDPROC\n  PROC again()\n    again;\n  ENDPROC\nENDMODULE\n",
                    "A.mod")
-
-
-KRL_SRC = """&ACCESS RVP
-&REL 3
-DEF SHOP( )
-;FOLD INI
-DECL INT I
-;ENDFOLD
-$TOOL = TOOL_DATA[1]
-$BASE = BASE_DATA[1]
-$VEL_AXIS[1] = 20
-$VEL_AXIS[2] = 20
-$VEL_AXIS[3] = 20
-$VEL_AXIS[4] = 20
-$VEL_AXIS[5] = 20
-$VEL_AXIS[6] = 20
-PTP HOME
-FOR I = 1 TO 5 STEP 2
-  PTP P1
-  $VEL.CP = 0.2
-  $VEL.ORI1 = 150
-  $APO.CDIS = 3
-  LIN {X 100, Y 0, Z 50, A 0, B 90, C 0} C_DIS ; inline point
-  IF I == 3 THEN
-    GRIP( )
-  ELSE
-    WAIT SEC 0.25
-  ENDIF
-ENDFOR
-WAIT FOR NOT $IN[4]
-CIRC P1, P2
-HALT
-END
-
-DEF GRIP( )
-$OUT[2] = TRUE
-WAIT SEC 0.5
-END
-"""
-KRL_DAT = """DEFDAT SHOP PUBLIC
-DECL E6AXIS HOME={A1 0,A2 -90,A3 90,A4 0,A5 30,A6 0}
-DECL GLOBAL E6POS P1={X 200,Y 0,Z 300,A 180,B 0,C 180,S 2,T 35}
-DECL POS P2={X 250,Y 50,Z 300,A 180,B 0,C 180,S 2,T 35}
-ENDDAT
-"""
-
-
-def test_a_krl_program_and_its_data_list_are_executed_with_their_lines():
-    from olpsim.codegen.krl.reader import read_krl
-
-    prog = read_krl(KRL_SRC, KRL_DAT, "SHOP.src", "SHOP.dat")
-    moves = prog.moves
-    assert [m.kind for m in moves] == ["MoveAbsJ"] + ["MoveJ", "MoveL"] * 3 + ["MoveC"]
-    assert [m.at.line for m in moves] == [15] + [17, 21] * 3 + [29]
-    assert moves[0].joint_pct == 20 and np.allclose(moves[0].joints, np.radians([0, -90, 90, 0, 30, 0]))
-    p1 = moves[1].target
-    assert p1 is not None and p1.config == (2, 35) and p1.name == "P1" and p1.declared.file == "SHOP.dat"
-    assert np.allclose(p1.T_B_T, cv.pose_from_kuka([200, 0, 300], [180, 0, 180]))
-    lin = moves[2]
-    assert (lin.tcp, lin.zone, lin.target.config) == (0.2, 0.003, None)
-    assert lin.orientation == pytest.approx(math.radians(150))
-    assert moves[-1].via is not None and moves[-1].via.name == "P1"
-    outs = [s for s in prog.steps if isinstance(s, SetOut)]
-    assert [(o.signal, o.value, o.at.line) for o in outs] == [(2, True, 34)]  # I = 1, 3, 5: the call once
-    assert [d.seconds for d in prog.steps if isinstance(d, Dwell)] == [0.25, 0.5, 0.25]
-    (wait,) = [s for s in prog.steps if isinstance(s, WaitIn)]
-    assert (wait.signal, wait.value) == (4, False)
-    assert {t.name: t.T_F_T for t in prog.tools} == {"TOOL_DATA[1]": None} and prog.frame("BASE_DATA[1]")
-
-
-KRL_REFUSED = [
-    ("PTP HOME\n", "SPLINE\n", "SPLINE"),
-    ("PTP HOME\n", "PTP_REL {A1 10}\n", "PTP_REL"),
-    ("PTP HOME\n", "BAS(#INITMOV, 0)\n", "outside"),
-    ("  PTP P1\n", "  PTP {X 1, Y 2}\n", "partial"),
-    ("  $APO.CDIS = 3\n", "", "$APO.CDIS"),
-    ("$BASE = BASE_DATA[1]\n", "", "$BASE"),
-    ("    GRIP( )\n", "    ELSEWHERE( )\n", "another module"),
-    ("  IF I == 3 THEN\n", "  IF $IN[3] THEN\n", "evaluate"),
-]
-
-
-@pytest.mark.parametrize(("old", "new", "word"), KRL_REFUSED, ids=[w for _, _, w in KRL_REFUSED])
-def test_outside_the_krl_subset_is_refused_naming_the_line(old, new, word):
-    from olpsim.codegen.krl.reader import read_krl
-
-    assert old in KRL_SRC
-    with pytest.raises(ProgramReadError) as e:
-        read_krl(KRL_SRC.replace(old, new, 1), KRL_DAT, "SHOP.src", "SHOP.dat")
-    assert str(e.value).startswith("SHOP.src:") and word.lower() in str(e.value).lower()

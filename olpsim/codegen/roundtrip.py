@@ -346,13 +346,7 @@ class _Walk:
             self._tool(want, got, got.declared or at)
 
     def _tool(self, want: ToolData, got: ToolData, at: Where) -> None:
-        if want.T_F_T is not None or got.T_F_T is not None:
-            if want.T_F_T is None or got.T_F_T is None:
-                self.diff("tool.T_F_T", None, at, _opt_pose(want.T_F_T), _opt_pose(got.T_F_T))
-            else:
-                d, a = pose_error(got.T_F_T, want.T_F_T)
-                if d > self.tol_mm or a > self.tol_deg:
-                    self.diff("tool.T_F_T", None, at, _pose_values(want.T_F_T), _pose_values(got.T_F_T))
+        self.stated_pose("tool.T_F_T", at, want.T_F_T, got.T_F_T)
         for f in ("mass_kg", "cog", "inertia"):
             if not _same(getattr(want, f), getattr(got, f)):
                 self.diff(f"tool.{f}", None, at, getattr(want, f), getattr(got, f))
@@ -366,27 +360,24 @@ class _Walk:
                 continue  # the move's "frame" difference says so
             want, got = self.frames[ir_name], self.prog.frame(name) or FrameData(name)
             at = got.declared or at
-            if want.T_R_B is not None or got.T_R_B is not None:
-                if want.T_R_B is None or got.T_R_B is None:
-                    self.diff("frame.T_R_B", None, at, _opt_pose(want.T_R_B), _opt_pose(got.T_R_B))
-                else:
-                    d, a = pose_error(got.T_R_B, want.T_R_B)
-                    if d > self.tol_mm or a > self.tol_deg:
-                        self.diff("frame.T_R_B", None, at, _pose_values(want.T_R_B), _pose_values(got.T_R_B))
-            got_parts = dict(got.parts)
-            for part, T in want.parts:
-                G = got_parts.pop(part, None)
-                if G is None:
-                    self.diff(f"frame.{part}", None, at, _pose_values(T), None)
-                    continue
-                d, a = pose_error(G, T)
-                if d > self.tol_mm or a > self.tol_deg:
-                    self.diff(f"frame.{part}", None, at, _pose_values(T), _pose_values(G))
-            for part, G in got_parts.items():
-                self.diff(f"frame.{part}", None, at, None, _pose_values(G))
+            self.stated_pose("frame.T_R_B", at, want.T_R_B, got.T_R_B)
+            wanted, stated = dict(want.parts), dict(got.parts)
+            for part in [*wanted, *(k for k in stated if k not in wanted)]:
+                self.stated_pose(f"frame.{part}", at, wanted.get(part), stated.get(part))
             for f in ("robot_held", "moving", "unit"):
                 if getattr(want, f) != getattr(got, f):
                     self.diff(f"frame.{f}", None, at, getattr(want, f), getattr(got, f))
+
+    def stated_pose(self, code: str, at: Where, want: np.ndarray | None, got: np.ndarray | None) -> None:
+        """A pose of a tool or frame record: stated on both sides and agreeing, or stated on neither."""
+        if want is None and got is None:
+            return
+        if want is None or got is None:
+            self.diff(code, None, at, _opt_pose(want), _opt_pose(got))
+            return
+        d, a = pose_error(got, want)
+        if d > self.tol_mm or a > self.tol_deg:
+            self.diff(code, None, at, _pose_values(want), _pose_values(got))
 
 
 def _kind(step) -> str:

@@ -185,6 +185,7 @@ class _Walk:
     def __init__(self, post: PostProcessor, job: Job, prog: ProgramFile):
         self.post, self.job, self.prog = post, job, prog
         self.out: list[Difference] = []
+        self.seen: set[str] = set()
         self.tol_mm, self.tol_deg = post.tolerance(job)
         self.tool = post.tool_statement(job)
         self.frames = post.frame_statements(job)  # IR frame -> as the program names and states it
@@ -194,7 +195,11 @@ class _Walk:
         self.used_tools: dict[str, Where] = {}
 
     def diff(self, code: str, n: int | None, at: Where | None, want: object, got: object) -> None:
-        self.out.append(Difference(code, n, at, want, got))
+        d = Difference(code, n, at, want, got)
+        key = repr(d)
+        if key not in self.seen:  # a loop's later cycles repeat the first cycle's differences
+            self.seen.add(key)
+            self.out.append(d)
 
     def run(self) -> list[Difference]:
         steps = self._steps()
@@ -229,6 +234,9 @@ class _Walk:
         return kept
 
     def _same_place(self, a: Move, b: Move) -> bool:
+        """``b`` goes where ``a`` went, with its tool and its stated configuration: no motion."""
+        if a.tool != b.tool or a.target is None or b.target is None or a.target.config != b.target.config:
+            return False
         Ta, Tb = self.read_pose(a, a.target), self.read_pose(b, b.target)
         if Ta is None or Tb is None:
             return False
@@ -325,8 +333,10 @@ class _Walk:
 
     def pose(self, code: str, n: int, at: Where, want: np.ndarray, got: Move, pose) -> None:
         T = self.read_pose(got, pose)
-        if T is None:
-            return  # the frame is unknown: a "frame" difference already says so
+        if T is None:  # a frame the job has none of by that name (a home written as a position, too)
+            if got.frame not in self.ir_frame:
+                self.diff("frame", n, at, tuple(sorted(self.ir_frame)), got.frame)
+            return
         d, a = pose_error(T, want)
         if d > self.tol_mm or a > self.tol_deg:
             self.diff(code, n, pose.declared or at, _pose_values(want), _pose_values(T))

@@ -63,6 +63,17 @@ def _differs(A: np.ndarray, B: np.ndarray, mm: float = NOTE_MM, rad: float = NOT
     return bool(np.linalg.norm(A[:3, 3] - B[:3, 3]) > mm or sp.angle_between(A[:3, :3], B[:3, :3]) > rad)
 
 
+def _still(s, last: Move | None, nxt) -> bool:
+    """``s`` is a stop at a circle's start where ``last`` already stopped, with its tool, frame and
+    stated configuration, just before the circle: a move of no length that says nothing more."""
+    if not (isinstance(s, Move) and s.kind == "MoveL" and isinstance(nxt, Move) and nxt.kind == "MoveC"):
+        return False
+    if last is None or s.target is None or last.target is None or s.zone is not None or last.zone is not None:
+        return False
+    same = (s.tool, s.frame, s.target.config) == (last.tool, last.frame, last.target.config)
+    return same and not _differs(np.asarray(last.target.T_B_T), np.asarray(s.target.T_B_T), STILL_MM, STILL_RAD)
+
+
 def _first_use(prog: ProgramFile, attr: str, name: str) -> Where | None:
     return next((m.at for m in prog.moves if getattr(m, attr) == name), None)
 
@@ -215,15 +226,14 @@ def build(prog: ProgramFile, cell: Cell, spec: RobotSpec) -> Built:
     def target(p: Pose, frame: str) -> ir.Target:
         return ir.Target(frame, p.T_B_T)
 
-    last: tuple[str, np.ndarray] | None = None  # the frame and TCP pose the last Cartesian move went to
-    for s in steps:
-        if isinstance(s, Move) and s.kind == "MoveL" and s.target is not None and last is not None \
-                and last[0] == s.frame and not _differs(last[1], np.asarray(s.target.T_B_T), STILL_MM, STILL_RAD):
-            # a linear move to where the robot already stands (INFORM's circle start after the move to it):
-            # no motion, and no time for rounding noise in its joints to be timed against
+    last: Move | None = None  # the last Cartesian move
+    for k, s in enumerate(steps):
+        if _still(s, last, steps[k + 1] if k + 1 < len(steps) else None):
+            # a circle's start where the robot already stands and stops (INFORM's three MOVC points after
+            # the move to the first): no motion, and no time for rounding noise in its joints
             continue
         if isinstance(s, Move):
-            last = (s.frame, np.asarray(s.target.T_B_T)) if s.target is not None else None
+            last = s if s.target is not None else None
         n = len(out) + 1
         lines.append((n, s.at))
         if isinstance(s, SetOut):

@@ -58,15 +58,17 @@ def _inst_header(s: str, where: str) -> None:
                                    "group, is outside the subset olpsim reads (external axes are not modelled yet)")
 
 
-def _separator(steps: list[Step], start: Pose, frame: str) -> Move | None:
+def _separator(steps: list[Step], start: Pose, frame: str, tool: str) -> Move | None:
     """The MOVL between two arcs (the post's rule for consecutive arcs): the last step a linear move
-    to ``start``, an arc's end at ``start`` before it; None when the steps do not end so."""
+    to ``start`` with its configuration and ``tool``, an arc's end at ``start`` before it; None when
+    the steps do not end so (then the start line is a move of its own, compared as one)."""
     before, sep = ([None, None] + steps)[-2:]
     if not (isinstance(sep, Move) and isinstance(before, Move) and sep.kind == "MoveL" and before.kind == "MoveC"):
         return None
     ends = (m.target for m in (sep, before))
     at_start = all(p is not None and np.allclose(p.T_B_T, start.T_B_T, atol=1e-12) for p in ends)
-    return sep if at_start and sep.frame == before.frame == frame else None
+    same = sep.target is not None and sep.target.config == start.config and sep.tool == tool
+    return sep if at_start and same and sep.frame == before.frame == frame else None
 
 
 def _num(text: str, where: str) -> float:
@@ -151,6 +153,9 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
                 fields = [int(_num(v, at(i))) for v in val.split(",")]
                 if len(fields) < 6 or any(v not in (0, 1) for v in fields[:6]):
                     raise err(i, f"///RCONF {val.strip()[:40]}: six 0/1 fields l..q expected first")
+                if any(fields[6:]):  # the turn fields of later controllers: not what olpsim states or checks
+                    raise err(i, f"///RCONF {val.strip()[:40]}: a field after l..q other than 0 is outside what "
+                                 "olpsim reads (it writes them 0)")
                 rconf = tuple(fields[:6])
             else:
                 raise err(i, f"///{key}: a position header outside the subset olpsim reads")
@@ -282,6 +287,9 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
                     (i0, p0, f0, c0), (i1, p1, f1, c1), (i2, p2, f2, c2) = circle
                     if len({f0, f1, f2}) != 1:
                         raise err(i2, "a MOVC arc in more than one frame")
+                    if len({c0["tool"], c1["tool"], c2["tool"]}) != 1:
+                        raise err(i2, "a MOVC arc whose points name more than one tool: olpsim verifies an arc "
+                                      "with one TCP")
                     if (c1["tcp"], c1["orientation"]) != (c2["tcp"], c2["orientation"]):
                         raise err(i1, f"{parts_of[i1]}: the circle point's speed differs from the arc end's "
                                       f"({parts_of[i2]}): olpsim verifies an arc at one speed")
@@ -291,7 +299,7 @@ def read_inform(text: str, file: str = "JOB.JBI", *, pl_mm: tuple[float, ...] = 
                     # the start line's speed and level (and a separator's, between two arcs) also on the
                     # arc: the read-back holds them to the post's
                     speeds, levels = [c0["tcp"] or 0.0], [c0["zone"] or 0.0]
-                    sep = _separator(steps, p0, f0)
+                    sep = _separator(steps, p0, f0, c0["tool"])
                     if sep is not None:  # the MOVL between two arcs already stands on this start
                         speeds.insert(0, sep.tcp or 0.0)
                         levels.insert(0, sep.zone or 0.0)

@@ -395,6 +395,10 @@ class Machine(Reader):
                 raise self.err(line, f"{name} is not declared in this module")
             if d.storage == "CONST":
                 raise self.err(line, f"{name} is a CONST")
+            if d.storage == "PERS":
+                raise self.err(line, f"{name} is a PERS: it keeps its value between runs, so what the file "
+                                     "declares is not what a later run starts from; olpsim reads assignments to "
+                                     "VAR only")
             d.value, d.evaluated, d.line = self.eval(expr, line), True, line  # its value now comes from this line
             return
         self.instruction(line, st[2], st[3])
@@ -463,8 +467,9 @@ class Machine(Reader):
             if len(pos) != 1 or len(pos[0]) != 1 or opts:
                 raise self.err(line, f"{name} variable")
             d = self.lookup(pos[0][0].text, line)
-            if d is None or d.type not in ("num", "dnum") or d.storage == "CONST":
-                raise self.err(line, f"{name} of {pos[0][0].text}, not a num variable")
+            if d is None or d.type not in ("num", "dnum") or d.storage in ("CONST", "PERS"):
+                raise self.err(line, f"{name} of {pos[0][0].text}, not a num VAR (a PERS keeps its value between "
+                                     "runs)")
             d.value, d.evaluated = self._num(self.value_of(d, line)) + (1.0 if low == "incr" else -1.0), True
             return
         if low in ("tpwrite", "tperase", "stop"):  # the pendant's display; STOP: the operator restarts

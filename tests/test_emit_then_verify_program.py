@@ -84,3 +84,40 @@ def test_a_program_that_starts_with_a_linear_move_is_timed_from_home(tmp_path):
     first = again.moves[0]
     assert first.line.endswith(":34") and first.t1 - first.t0 > 0.5  # from home, at 150 mm/s
     assert [(n.code, n.where) for n in again.notes if n.code == "program_start"] == [("program_start", f"{name}:34")]
+
+
+def _two_frames(w):
+    """frame_a (a fixture holding only its marker) before frame_b, which holds both steps."""
+    from olpsim import spatial as sp
+    from olpsim.scene import step_writer as sw
+
+    from _cells import DOWN, tool
+
+    a = w.assembly("frame_a")
+    w.add("frame_a", a, sp.pose(None, (300, -300, 0)))
+    w.add("marker_a", w.part("marker_a", sw.box(10, 10, 10)), sp.pose(None, (0, 0, 0)), parent=a)
+    b = w.assembly("frame_b")
+    w.add("frame_b", b, sp.pose(sp.rot_z(0.3), (350, 0, 100)))
+    t = tool(w)
+    w.add("step_1", t, sp.pose(DOWN, (50, -100, 150)), parent=b)
+    w.add("step_2", t, sp.pose(DOWN, (50, 100, 150)), parent=b)
+
+
+@pytest.mark.parametrize("language", ["inform", "ls"])
+def test_user_frames_are_numbered_alike_by_the_post_and_verify_program(language, tmp_path):
+    """A frame the program does not use still takes its number: the post numbered only the used ones
+    (frame_b was UF 1), verify --program the cell's (UF 1 is frame_a), so the program was verified in
+    another frame than it was written for."""
+    from _cells import write_cell
+
+    robot = {"inform": "motoman_mh5", "ls": "fanuc_lrmate200id"}[language]
+    d = write_cell(tmp_path / "cell", _two_frames, f'robot = "{robot}"\n')
+    cell = pipeline.read(d)
+    report = pipeline.check(cell, replay=False)
+    assert report.ok, report.text()
+    files = pipeline.emit(report, cell)
+    (name, text), = files.items()
+    (d / name).write_bytes(text.encode("ascii"))
+    again = pipeline.verify_program(cell, d / name, replay=False)
+    assert again.ok, again.text()
+    assert again.cycle_time_s == pytest.approx(report.cycle_time_s, abs=1e-6)  # the same motion, frame_b's

@@ -224,13 +224,14 @@ class InformPost(PostProcessor):
             for t in targets_of(m.instruction):
                 if t.frame not in used:
                     used.append(t.frame)
-        # user frames: cell.toml [frames] where it numbers them, else the lowest free numbers in order
+        # user frames: cell.toml [frames] where it numbers them, else the lowest free numbers in the cell's
+        # order, used or not (as verify --program numbers them: olpsim/program/build.py)
         given = {k.lower(): n for k, n in job.frame_numbers}
         self.frame_numbers = {name: given[name.lower()] for name, T in prog.frames
-                              if name in used and not _is_base(name, T) and name.lower() in given}
+                              if not _is_base(name, T) and name.lower() in given}
         k = FIRST_USER_FRAME
         for name, T in prog.frames:
-            if name in used and not _is_base(name, T) and name not in self.frame_numbers:
+            if not _is_base(name, T) and name not in self.frame_numbers:
                 while k in self.frame_numbers.values() or k in given.values():
                     k += 1
                 self.frame_numbers[name] = k

@@ -206,14 +206,16 @@ class LsPost(PostProcessor):
                     used.append(t.frame)
         given = {k.lower(): n for k, n in job.frame_numbers}
         self.frame_numbers: dict[str, int] = {}
+        # cell.toml [frames] where it numbers them, else the lowest free numbers in the cell's order, used or
+        # not (as verify --program numbers them: olpsim/program/build.py)
         for name, T in prog.frames:
-            if name in used and _is_base(name, T):
+            if _is_base(name, T):
                 self.frame_numbers[name] = BASE_USER_FRAME
-            elif name in used and name.lower() in given:
+            elif name.lower() in given:
                 self.frame_numbers[name] = given[name.lower()]
         k = FIRST_USER_FRAME
         for name, _T in prog.frames:
-            if name in used and name not in self.frame_numbers:
+            if name not in self.frame_numbers:
                 while k in self.frame_numbers.values() or k in given.values():
                     k += 1
                 self.frame_numbers[name] = k

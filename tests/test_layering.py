@@ -205,7 +205,8 @@ def test_the_program_readers_neither_plan_nor_run_a_stage():
     posts it uses only their readers and controller facts (the neutral model, a post by language),
     never a render, the read-back or a write."""
     forbidden = {"olpsim.plan.build", "olpsim.verify.run", "olpsim.pipeline"}
-    posts = {("olpsim.codegen", "post_for"), ("olpsim.codegen", "languages")}
+    posts = {("olpsim.codegen", "post_for"), ("olpsim.codegen", "languages"),
+             ("olpsim.codegen.base", "user_frame_numbers")}  # the posts' one numbering of user frames
     bad = [(m, t, n) for m, t, n in _uses("olpsim.program")
            if t in forbidden
            or ((t == "olpsim.codegen" or t.startswith("olpsim.codegen.")) and t != "olpsim.codegen.model"

@@ -64,7 +64,7 @@ SPEED_FIELDS: dict[str, tuple[str, ...]] = {"MoveAbsJ": ("joint_pct",), "MoveJ":
                                             "MoveL": ("tcp", "orientation"), "MoveC": ("tcp", "orientation")}
 
 __all__ = ["BOUNDARY_RAD", "GENERATED_MARK", "SPEED_FIELDS", "CodegenError", "PostProcessor", "fmt", "fmt_g",
-           "split_crlf", "targets_of"]
+           "split_crlf", "targets_of", "user_frame_numbers"]
 
 
 class PostProcessor(abc.ABC):
@@ -332,6 +332,23 @@ class PostProcessor(abc.ABC):
     @abc.abstractmethod
     def finish(self) -> dict[str, str]:
         """``{filename: text}`` of everything appended since :meth:`begin`."""
+
+
+def user_frame_numbers(names: list[str], given: tuple[tuple[str, int], ...], first: int = 1) -> dict[str, int]:
+    """The controller's number of each frame ``names`` lists (the cell's frames in its order): cell.toml
+    ``[frames]`` (``given``, by name, any case) where it numbers one, else the lowest numbers from
+    ``first`` that no other frame has, in order. The one rule the posts that number user frames write
+    by and ``verify --program`` reads by (a frame a program does not use keeps its number)."""
+    want = {k.lower(): n for k, n in given}
+    out = {name: want[name.lower()] for name in names if name.lower() in want}
+    k = first
+    for name in names:
+        if name not in out:
+            while k in out.values() or k in want.values():
+                k += 1
+            out[name] = k
+            k += 1
+    return out
 
 
 def targets_of(ins: ir.Instruction) -> list[ir.Target]:

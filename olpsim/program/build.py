@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import spatial as sp
+from ..codegen.base import user_frame_numbers
 from ..codegen.model import Dwell, Move, Pose, ProgramFile, ProgramReadError, SetOut, WaitIn, Where
 from ..findings import Note
 from ..plan import ir
@@ -112,17 +113,8 @@ def _tool(prog: ProgramFile, cell: Cell, notes: list[Note]) -> np.ndarray:
 def _user_numbers(cell: Cell) -> dict[int, str]:
     """INFORM user frame / KRL BASE_DATA number -> cell frame: cell.toml [frames], the others numbered from 1 in
     order (as the INFORM post numbers them)."""
-    given = {k.lower(): n for k, n in cell.config.frame_numbers}
-    out = {given[f.name.lower()]: f.name for f in cell.frames if f.name.lower() in given}
-    k = 1
-    for f in cell.frames:
-        if f.name.lower() in given:
-            continue
-        while k in out or k in given.values():
-            k += 1
-        out[k] = f.name
-        k += 1
-    return out
+    numbers = user_frame_numbers([f.name for f in cell.frames], cell.config.frame_numbers)
+    return {k: name for name, k in numbers.items()}
 
 
 def _frames(prog: ProgramFile, cell: Cell, spec: RobotSpec, notes: list[Note]) -> dict[str, np.ndarray]:

@@ -77,7 +77,7 @@ from ...findings import Note
 from ...plan import ir
 from ...plan.blend import ZoneModel
 from ...plan.ir import BASE_FRAME
-from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of
+from ..base import GENERATED_MARK, CodegenError, PostProcessor, fmt, targets_of, user_frame_numbers
 from ..job import Job
 from ..model import DEFAULT_READ, FrameData, ProgramFile, ReadOptions, ToolData
 from .dialects import DIALECTS, dialect, job_name
@@ -224,18 +224,9 @@ class InformPost(PostProcessor):
             for t in targets_of(m.instruction):
                 if t.frame not in used:
                     used.append(t.frame)
-        # user frames: cell.toml [frames] where it numbers them, else the lowest free numbers in the cell's
-        # order, used or not (as verify --program numbers them: olpsim/program/build.py)
-        given = {k.lower(): n for k, n in job.frame_numbers}
-        self.frame_numbers = {name: given[name.lower()] for name, T in prog.frames
-                              if not _is_base(name, T) and name.lower() in given}
-        k = FIRST_USER_FRAME
-        for name, T in prog.frames:
-            if not _is_base(name, T) and name not in self.frame_numbers:
-                while k in self.frame_numbers.values() or k in given.values():
-                    k += 1
-                self.frame_numbers[name] = k
-                k += 1
+        # user frames: every frame of the cell, used or not, as verify --program numbers them
+        self.frame_numbers = user_frame_numbers([name for name, T in prog.frames if not _is_base(name, T)],
+                                                job.frame_numbers, FIRST_USER_FRAME)
         self.home_frame = used[0] if used else prog.frames[0][0]
         self.positions: list[str] = []  # //POS lines after ///NPOS
         self.n_pos = 0

@@ -127,3 +127,20 @@ def test_bad_dir_is_exit_2(tmp_path, capsys, make):
         d.mkdir()
     assert main(["regress", str(d)]) == 2
     assert "cell" in capsys.readouterr().err
+
+
+def test_an_emit_mismatch_is_plain_text_in_a_regress_result(monkeypatch, tmp_path):
+    """The read-back's differences are data; a regress result (JSON, JUnit) carries their text."""
+    import dataclasses
+
+    from olpsim import pipeline
+    from olpsim.cli.regress_cmd import emit_check
+    from olpsim.codegen.rapid.post import RapidPost
+
+    cell = pipeline.read(Path(__file__).resolve().parents[1] / "examples" / "pick_place")
+    report = pipeline.check(cell, replay=False)
+    real = RapidPost.speed
+    monkeypatch.setattr(RapidPost, "speed", lambda self, sp: real(self, dataclasses.replace(sp, tcp=2 * sp.tcp)))
+    problems, names = emit_check(report, cell, None, tmp_path)
+    assert problems and all(isinstance(p, str) and "tcp of #" in p for p in problems)
+    assert names == ["PICKPLACE.mod"] and json.loads(json.dumps(problems)) == problems

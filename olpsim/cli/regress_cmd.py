@@ -111,7 +111,7 @@ def emit_check(report, cell, spec, directory) -> tuple[list[str], list[str]]:
     try:
         files = emit(report, cell, spec)
     except EmitMismatch as e:
-        return e.problems, sorted(e.files)
+        return [str(d) for d in e.problems], sorted(e.files)  # plain text: the result is JSON
     paths = write_programs(directory, files)
     return [], sorted(p.name for p in paths)
 

@@ -161,9 +161,7 @@ def emit(report: Report, cell: Cell | None = None, spec: RobotSpec | None = None
     :class:`olpsim.codegen.CodegenError` (exit 2): no program for an unverified motion."""
     from .codegen import job_from_report, post_for
 
-    if spec is None and cell is not None:
-        spec = _robot(cell)
-    job = job_from_report(report, cell, spec=spec)
+    job = job_from_report(report, cell, spec=spec)  # spec None: the cell's robot, with its dialect
     lang = language or job.spec.language
     post = post_for(lang)
     files = post.render(job)
@@ -184,9 +182,7 @@ def readback(report: Report, cell: Cell | None, files: Mapping[str, str], spec: 
     compared field by field (:mod:`olpsim.codegen.roundtrip`); empty for what :func:`emit` wrote."""
     from .codegen import job_from_report, post_for
 
-    if spec is None and cell is not None:
-        spec = _robot(cell)
-    job = job_from_report(report, cell, spec=spec)
+    job = job_from_report(report, cell, spec=spec)  # spec None: the cell's robot, with its dialect
     return post_for(language or job.spec.language).compare(job, dict(files))
 
 

@@ -102,21 +102,6 @@ class Difference:
         what = f" of #{self.motion}" if self.motion is not None else ""
         return f"{where}{self.code}{what}: the program says {_show(self.got)}, the plan {_show(self.want)}"
 
-    def as_dict(self) -> dict:
-        return {"code": self.code, "motion": self.motion, "at": str(self.at) if self.at else None,
-                "want": _plain(self.want), "got": _plain(self.got)}
-
-
-def _plain(v: object) -> object:
-    if isinstance(v, np.ndarray):
-        return [_plain(x) for x in v.tolist()]
-    if isinstance(v, (tuple, list)):
-        return [_plain(x) for x in v]
-    if isinstance(v, (np.floating, np.integer)):
-        return v.item()
-    return v
-
-
 def _show(v: object) -> str:
     if v is None:
         return "nothing"

@@ -23,6 +23,7 @@ anyway. Two things make a signal stick:
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from contextlib import contextmanager
 
@@ -84,6 +85,46 @@ def holding():
         _holding -= 1
 
 
+#: Libraries whose import catches BaseException and prints it (rtree's finder loading
+#: libspatialindex: "unexpected error: terminated by SIGTERM" on olpsim's stderr, the signal
+#: swallowed): imported with SIGINT and SIGTERM held, so a signal that lands then is raised
+#: right after, as olpsim's own.
+HELD_IMPORTS = frozenset({"rtree"})
+
+
+class _Held:
+    """A loader that runs another's ``exec_module`` with SIGINT and SIGTERM blocked."""
+
+    def __init__(self, loader):
+        self.loader = loader
+
+    def __getattr__(self, name):
+        return getattr(self.loader, name)
+
+    def exec_module(self, module) -> None:
+        held = {signal.SIGINT, signal.SIGTERM}
+        before = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        try:
+            self.loader.exec_module(module)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, before)
+
+
+class _HoldSignals:
+    """A meta-path finder that gives the modules of :data:`HELD_IMPORTS` a :class:`_Held` loader."""
+
+    @staticmethod
+    def find_spec(name, path=None, target=None):
+        if name not in HELD_IMPORTS:
+            return None
+        import importlib.machinery
+
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        if spec is not None and spec.loader is not None:
+            spec.loader = _Held(spec.loader)  # type: ignore[assignment]
+        return spec
+
+
 def install() -> bool:
     """Handle SIGINT and SIGTERM as the module docstring says (once; again is a no-op); False (nothing
     done) outside the main thread or where the platform has no such signals."""
@@ -96,6 +137,8 @@ def install() -> bool:
         _before[s] = signal.getsignal(s)
     signal.signal(signal.SIGINT, _on_signal)
     signal.signal(signal.SIGTERM, _on_signal)
+    if hasattr(signal, "pthread_sigmask") and not any(isinstance(f, _HoldSignals) for f in sys.meta_path):
+        sys.meta_path.insert(0, _HoldSignals())
     _installed = True
     return True
 

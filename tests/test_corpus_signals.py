@@ -330,3 +330,20 @@ def test_in_process_a_signal_is_raised_remembered_and_forgotten_at_the_end(tmp_p
     assert {s: signal.getsignal(s) for s in watched} == before
     assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_signal_during_a_held_import_is_raised_after_it(tmp_path):
+    """A library that catches BaseException while it loads (rtree's finder) cannot swallow a signal and
+    print it: its import runs with SIGINT and SIGTERM held (olpsim.interrupt.HELD_IMPORTS), and the
+    signal is raised right after, as olpsim's own."""
+    (tmp_path / "swallows.py").write_text(
+        "import os, signal, sys\n"
+        "try:\n    os.kill(os.getpid(), signal.SIGTERM)\n    sum(range(100000))\n"
+        "except BaseException as err:\n    print(f'swallowed: {err}', file=sys.stderr)\n"
+        "print('loaded', file=sys.stderr)\n")
+    code = ("import sys\nfrom olpsim import interrupt\n"
+            "interrupt.HELD_IMPORTS = frozenset({'swallows'})\ninterrupt.install()\n"
+            "try:\n    import swallows\nexcept interrupt.Terminated:\n    print('terminated after', file=sys.stderr)\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                       env={**os.environ, "PYTHONPATH": f"{tmp_path}{os.pathsep}{ROOT}"})
+    assert p.stderr.splitlines() == ["loaded", "terminated after"], p.stderr
